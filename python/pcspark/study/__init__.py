@@ -1,0 +1,20 @@
+"""Studies: many cases of the chain (dynamics, grid current, spark rate), run resumably on this
+machine or on a Dask cluster, and the paper's tables.
+
+One module per part: :mod:`.store` (the resumable case store, :class:`Study`), :mod:`.tables`
+(the paper's material, current and contact-resistance tables for a given force series).
+"""
+
+from __future__ import annotations
+
+from .store import Study, case_key
+from .tables import PAPER_STATE_CURRENTS_A, contact_resistance_grid, current_table, material_table
+
+__all__ = [
+    "Study",
+    "case_key",
+    "material_table",
+    "current_table",
+    "contact_resistance_grid",
+    "PAPER_STATE_CURRENTS_A",
+]
