@@ -2,13 +2,15 @@
 machine or on a Dask cluster, and the paper's tables.
 
 One module per part: :mod:`.store` (the resumable case store, :class:`Study`), :mod:`.tables`
-(the paper's material, current and contact-resistance tables for a given force series).
+(the paper's material, current and contact-resistance tables for a given force series),
+:mod:`.paper` (the paper's published numbers, the one place they are written).
 """
 
 from __future__ import annotations
 
 from .store import Study, case_key
-from .tables import PAPER_STATE_CURRENTS_A, contact_resistance_grid, current_table, material_table
+from .paper import PAPER_STATE_CURRENTS_A
+from .tables import contact_resistance_grid, current_table, material_table
 
 __all__ = [
     "Study",

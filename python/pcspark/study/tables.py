@@ -14,6 +14,7 @@ import polars as pl
 
 from ..materials import wire_materials
 from ..spark import contact_resistance, spark_rate
+from .paper import PAPER_STATE_CURRENTS_A
 
 
 def _row(result) -> dict:
@@ -46,13 +47,6 @@ def current_table(force_n, state_currents_a: dict[str, float], *, repetitions: i
     return pl.DataFrame(rows)
 
 
-#: The paper's Table 6 mean pantograph currents of the operating states T1–T10, A.
-PAPER_STATE_CURRENTS_A = {
-    "T1": 146.75, "T2": 65.49, "T3": 161.48, "T4": 54.78, "T5": 303.21,
-    "T6": 92.12, "T7": 324.09, "T8": 59.18, "T9": 139.68, "T10": 42.79,
-}
-
-
 def contact_resistance_grid(
     force_n=np.linspace(30.0, 130.0, 11),
     current_a=np.linspace(12.0, 60.0, 5),
@@ -73,4 +67,4 @@ def contact_resistance_grid(
     return pl.DataFrame({"force_n": f.ravel(), "current_a": i.ravel(), "resistance_ohm": r.ravel()})
 
 
-__all__ = ["material_table", "current_table", "contact_resistance_grid", "PAPER_STATE_CURRENTS_A"]
+__all__ = ["material_table", "current_table", "contact_resistance_grid"]
