@@ -1,0 +1,361 @@
+"""One case of the chain (issue 8): dynamics → F(k), x(k); current I(k); spark kernel → η, arcs,
+spark location map, NQ.
+
+- **Force.** The spark kernel sees the *unfiltered* contact force of the leading (or chosen)
+  pantograph at the dynamics step, inside the EN 50318 evaluation window (``info["window_m"]``);
+  the 0–20 Hz EN 50318 statistics and the unfiltered σ are reported beside η.
+- **Current.** A constant; ``grid:Tn`` (the state's mean current, the paper's Table 6 method);
+  ``grid-series:Tn`` (the state's time-resolved current, RMS envelope or with
+  ``current_kind = "instantaneous"`` the magnitude of the 50 Hz waveform) resampled onto the
+  dynamics step by :meth:`pcspark.GridRun.current_at`; or a measured series file. When the force
+  and current series differ in length, ``series_fit = "cycle"`` (default) repeats the shorter one
+  up to the longer (a 60 s state's whole current meets the periodic force of the evaluated spans),
+  ``"cut"`` truncates both to the shorter.
+- **Arcs.** Consecutive sparking steps form one arc; NQ = Σ arc durations ≥ ``min_arc_s`` / total
+  time (EN 50317 / EN 50367), with the EN 50367 AC limit as a verdict.
+- **Location map.** η per bin of the position within the span, folded over the evaluated spans;
+  the bins sum to η.
+- **Cache.** Dynamics runs are stored under ``cache_dir`` by :func:`dynamics_key`, the hash of the
+  dynamics-relevant inputs only, so spark-only variations reuse one run.
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import polars as pl
+
+from ..dynamics import config_text, simulate
+from ..errors import ConfigError
+from ..spark import spark_rate
+from .schema import CASE_KEYS, validate_case, with_defaults
+
+try:
+    import tomllib
+except ImportError:  # Python 3.10
+    import tomli as tomllib  # type: ignore[no-redef]
+
+#: EN 50367 limit of the percentage of arcing NQ on AC lines at the line speed, % (EN 50367:2012
+#: Table 6 / TSI ENE 4.2.16, from memory: the standards are not available to us). DC: 0.1 %.
+NQ_LIMIT_AC_PCT = 0.2
+
+_DYNAMICS_KEYS = tuple(name for name, key in CASE_KEYS.items() if key.dynamics)
+
+
+# ---------------------------------------------------------------------------------------------
+# Dynamics: overrides, cache key, cached run
+# ---------------------------------------------------------------------------------------------
+
+
+def _file_digest(path: str) -> str:
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def _catenary_data(catenary: str) -> dict:
+    return tomllib.loads(config_text(catenary))
+
+
+def _wind_overrides(wind) -> dict:
+    """``{"wind": {...}}`` for the catenary TOML (issue 7) or {} when calm."""
+    if wind == "off":
+        return {}
+    from .. import wind as _wind
+
+    if not hasattr(_wind, "wind_overrides"):
+        raise ConfigError(f"wind = {wind!r}: wind on the catenary arrives with issue 7")
+    condition = _wind.WindConditions(**wind) if isinstance(wind, dict) else wind
+    return _wind.wind_overrides(condition)
+
+
+def _irregularity_profile(path: str) -> list[list[float]]:
+    table = pl.read_csv(path) if not path.endswith(".parquet") else pl.read_parquet(path)
+    missing = {"x_m", "dz_m"} - set(table.columns)
+    if missing:
+        raise ConfigError(f"irregularity_profile = {path!r}: missing column(s) {', '.join(sorted(missing))}")
+    return [[float(x), float(z)] for x, z in zip(table["x_m"], table["dz_m"])]
+
+
+def dynamics_overrides(case: dict) -> dict:
+    """The nested TOML overrides of the catenary for a (defaults-filled) case."""
+    data = _catenary_data(case["catenary"])
+    span = float(data["catenary"]["span_length_m"])
+    wavelength = case["irregularity_wavelength_m"] or span
+    irregularity = {"amplitude_m": float(case["irregularity_amplitude_m"]), "wavelength_m": float(wavelength)}
+    if case["irregularity_profile"]:
+        irregularity["profile_m"] = _irregularity_profile(case["irregularity_profile"])
+    overrides: dict = {"irregularity": irregularity}
+    if case["pantograph_offsets_m"] is not None:
+        overrides["train"] = {"pantograph_offsets_m": [float(x) for x in case["pantograph_offsets_m"]]}
+    overrides.update(_wind_overrides(case["wind"]))
+    for table, values in (case["dynamics_overrides"] or {}).items():
+        overrides[table] = {**overrides.get(table, {}), **values} if isinstance(values, dict) else values
+    return overrides
+
+
+def dynamics_key(case: dict) -> str:
+    """SHA-256 (16 hex digits) of the dynamics-relevant inputs of a case: the catenary's text,
+    the speed and the resolved overrides (irregularity, pantographs, wind, numerics). Current,
+    material and spark parameters do not enter it."""
+    full = with_defaults(case)
+    inputs = {
+        "catenary": hashlib.sha256(config_text(full["catenary"]).encode()).hexdigest(),
+        "speed_kmh": float(full["speed_kmh"]),
+        "overrides": dynamics_overrides(full),
+    }
+    return hashlib.sha256(json.dumps(inputs, sort_keys=True).encode()).hexdigest()[:16]
+
+
+@dataclass(frozen=True)
+class ForceRecord:
+    """What the chain keeps of a dynamics run: the contact records of every pantograph and the
+    EN 50318 statistics (0–20 Hz) per pantograph."""
+
+    contact: pl.DataFrame
+    stats: list[dict]
+    info: dict
+
+    def window(self, pantograph: int) -> pl.DataFrame:
+        """time_s, x_m, force_n of one pantograph inside the evaluation window (unfiltered)."""
+        lo, hi = self.info["window_m"]
+        c = self.contact.filter(pl.col("pantograph") == pantograph)
+        return c.filter((pl.col("x_m") >= lo) & (pl.col("x_m") < hi)).select("time_s", "x_m", "force_n")
+
+
+def _run_dynamics(case: dict) -> ForceRecord:
+    r = simulate(case["catenary"], float(case["speed_kmh"]), overrides=dynamics_overrides(case))
+    info = {k: (list(v) if isinstance(v, tuple) else v) for k, v in r.info.items()}
+    return ForceRecord(r.contact.select("time_s", "pantograph", "x_m", "force_n"), r.stats, info)
+
+
+def cached_dynamics(case: dict, cache_dir: Path | None) -> ForceRecord:
+    """The dynamics run of a case, from ``cache_dir`` when it holds the same dynamics key.
+    Files are written atomically, so side-by-side workers never read a partial one."""
+    full = with_defaults(case)
+    if cache_dir is None:
+        return _run_dynamics(full)
+    key = dynamics_key(full)
+    parquet, meta = cache_dir / f"{key}.parquet", cache_dir / f"{key}.json"
+    if parquet.exists() and meta.exists():
+        m = json.loads(meta.read_text())
+        return ForceRecord(pl.read_parquet(parquet), m["stats"], m["info"])
+    record = _run_dynamics(full)
+    cache_dir.mkdir(parents=True, exist_ok=True)
+    suffix = f".tmp{os.getpid()}"
+    record.contact.write_parquet(parquet.with_suffix(suffix))
+    os.replace(parquet.with_suffix(suffix), parquet)
+    meta.with_suffix(suffix).write_text(json.dumps({"stats": record.stats, "info": record.info}))
+    os.replace(meta.with_suffix(suffix), meta)
+    return record
+
+
+# ---------------------------------------------------------------------------------------------
+# Current
+# ---------------------------------------------------------------------------------------------
+
+
+@functools.lru_cache(maxsize=4)
+def _grid_run(grid_config: str | None):
+    from ..grid import run_grid
+
+    return run_grid(grid_config)
+
+
+def _state(run, state: str) -> dict:
+    row = run.states.filter(pl.col("name") == state)
+    if row.height == 0:
+        raise ConfigError(f"current: unknown state {state!r}; known: {', '.join(run.states['name'])}")
+    return row.row(0, named=True)
+
+
+def fit_lengths(n_force: int, n_current: int, fit: str) -> np.ndarray:
+    """Step indices (force index, current index) of the combined series: ``cycle`` repeats the
+    shorter series up to the longer one, ``cut`` truncates both to the shorter."""
+    n = max(n_force, n_current) if fit == "cycle" else min(n_force, n_current)
+    k = np.arange(n)
+    return np.stack([k % n_force, k % n_current])
+
+
+def current_series(case: dict, dt_s: float, n_force: int) -> tuple[np.ndarray | None, np.ndarray]:
+    """I(k) on the dynamics step for a defaults-filled case, and the force indices to pair it
+    with (None: the force series as it is, for a constant current)."""
+    current = case["current"]
+    if not isinstance(current, str):
+        return None, np.full(n_force, float(current))
+    kind, _, state = current.partition(":")
+    if kind == "grid":
+        return None, np.full(n_force, float(_state(_grid_run(case["grid_config"]), state)["mean_current_a"]))
+    if kind == "grid-series":
+        run = _grid_run(case["grid_config"])
+        row = _state(run, state)
+        start, end = row["start_s"], row["start_s"] + row["duration_s"]
+        t = start + dt_s * np.arange(int(np.floor((end - start) / dt_s)) + 1)
+        values = run.current_at(np.minimum(t, end), "rms" if case["current_kind"] == "rms" else "abs")
+    else:
+        values = _file_current(current, dt_s)
+    idx = fit_lengths(n_force, values.size, case["series_fit"])
+    return idx[0], values[idx[1]]
+
+
+def _file_current(path: str, dt_s: float) -> np.ndarray:
+    """A measured current series (columns time_s, current_a) resampled linearly onto the dynamics
+    step, starting at its first sample."""
+    table = pl.read_parquet(path) if path.endswith(".parquet") else pl.read_csv(path)
+    missing = {"time_s", "current_a"} - set(table.columns)
+    if missing:
+        raise ConfigError(f"current = {path!r}: missing column(s) {', '.join(sorted(missing))}")
+    t_src = table["time_s"].cast(pl.Float64).to_numpy()
+    if t_src.size < 2 or np.any(np.diff(t_src) <= 0):
+        raise ConfigError(f"current = {path!r}: time_s must increase, with at least two samples")
+    t = t_src[0] + dt_s * np.arange(int(np.floor((t_src[-1] - t_src[0]) / dt_s)) + 1)
+    return np.abs(np.interp(t, t_src, table["current_a"].cast(pl.Float64).to_numpy()))
+
+
+# ---------------------------------------------------------------------------------------------
+# Arcs, location map
+# ---------------------------------------------------------------------------------------------
+
+
+def arc_lengths(flags: np.ndarray) -> np.ndarray:
+    """Lengths (in steps) of the runs of consecutive True in a boolean series."""
+    f = np.concatenate([[False], np.asarray(flags, dtype=bool), [False]])
+    edges = np.flatnonzero(np.diff(f.astype(np.int8)))
+    return edges[1::2] - edges[0::2]
+
+
+@dataclass(frozen=True)
+class ArcStats:
+    """Arcs of one spark record: count of all arcs, count and total duration of those at least
+    ``min_arc_s`` long, and NQ = counted arcing time / total time in % (EN 50317)."""
+
+    arcs: int
+    counted_arcs: int
+    mean_arc_s: float
+    max_arc_s: float
+    nq_pct: float
+
+
+def arc_stats(flags: np.ndarray, dt_s: float, min_arc_s: float) -> ArcStats:
+    """Arcs and NQ of one boolean spark series at step ``dt_s``."""
+    lengths = arc_lengths(flags) * dt_s
+    counted = lengths[lengths >= min_arc_s - 1e-12]
+    total = len(flags) * dt_s
+    return ArcStats(
+        arcs=int(lengths.size),
+        counted_arcs=int(counted.size),
+        mean_arc_s=float(lengths.mean()) if lengths.size else 0.0,
+        max_arc_s=float(lengths.max()) if lengths.size else 0.0,
+        nq_pct=float(100.0 * counted.sum() / total) if total > 0 else 0.0,
+    )
+
+
+def location_map(x_m: np.ndarray, sparks: np.ndarray, repetitions: int, first_support_m: float, span_m: float, bins: int) -> np.ndarray:
+    """η per bin of the position in the span (folded over the evaluated spans): the sparks of
+    all repetitions at the steps whose x falls in the bin, over (steps × repetitions), so that
+    the bins sum to η."""
+    s = np.mod(np.asarray(x_m) - first_support_m, span_m)
+    b = np.minimum((s / span_m * bins).astype(np.int64), bins - 1)
+    counts = np.bincount(b, weights=np.asarray(sparks, dtype=float), minlength=bins)
+    return counts / (len(x_m) * repetitions)
+
+
+def span_layout(case: dict) -> tuple[float, list[float]]:
+    """Span length and dropper positions within a span (m from the support) of a case's catenary."""
+    full = with_defaults(case)
+    data = tomllib.loads(config_text(full["catenary"], full["dynamics_overrides"] or None))
+    c = data["catenary"]
+    return float(c["span_length_m"]), [float(x) for x in c["droppers"]["positions_m"]]
+
+
+# ---------------------------------------------------------------------------------------------
+# One case
+# ---------------------------------------------------------------------------------------------
+
+
+def _spark_kwargs(case: dict) -> dict:
+    names = ("material", "strip", "hardness_pa", "rho_strip_ohm_m", "rho_wire_ohm_m", "boiling_k", "mu", "lorenz", "theta0_k")
+    return {n: case[n] for n in names}
+
+
+def rescale_force(force_n: np.ndarray, std_n: float) -> np.ndarray:
+    """The force series rescaled about its mean to the standard deviation ``std_n`` (the
+    kernel-consistency column of the reproduction: the paper's σ fed to our kernel)."""
+    mean, std = force_n.mean(), force_n.std()
+    return mean + (force_n - mean) * (std_n / std if std > 0 else 1.0)
+
+
+def run_case(case: dict, cache_dir: str | Path | None = None) -> dict:
+    """Run one case of the chain; returns the flat result row (see module doc)."""
+    start = time.perf_counter()
+    full = with_defaults(validate_case(case))
+    record = cached_dynamics(full, Path(cache_dir) if cache_dir is not None else None)
+    p = int(full["pantograph"])
+    if p >= len(record.stats):
+        raise ConfigError(f"pantograph = {p}: the run has {len(record.stats)} pantograph(s)")
+    window = record.window(p)
+    dt = float(record.info["dt_s"])
+    force_w, x_w = window["force_n"].to_numpy(), window["x_m"].to_numpy()
+    idx, current = current_series(full, dt, force_w.size)
+    force, x = (force_w, x_w) if idx is None else (force_w[idx], x_w[idx])
+    if full["force_std_n"] is not None:
+        force = rescale_force(force, float(full["force_std_n"]))
+    r = spark_rate(force, current, repetitions=full["repetitions"], seed=full["seed"], **_spark_kwargs(full))
+    sparks = np.zeros(force.size)
+    arcs = []
+    for rep in range(r.repetitions):
+        flags = r._model.trace(force, current, r.seed, r.first_repetition + rep)["spark"]
+        sparks += flags
+        arcs.append(arc_stats(flags, dt, float(full["min_arc_s"])))
+    span, _ = span_layout(full)
+    loc = location_map(x, sparks, r.repetitions, float(record.info["window_m"][0]), span, int(full["location_bins"]))
+    stats = record.stats[p]
+    nq = float(np.mean([a.nq_pct for a in arcs]))
+    return {
+        "mean_n": stats["mean_n"],
+        "std_n": stats["std_n"],
+        "std_unfiltered_n": float(force_w.std()),
+        "min_n": stats["min_n"],
+        "max_n": stats["max_n"],
+        "contact_loss_pct": stats["contact_loss_pct"],
+        "mean_current_a": float(current.mean()),
+        "hardness_mpa": r.parameters["hardness_pa"] / 1e6,
+        "steps": r.steps,
+        "eta": r.eta,
+        "eta_ci_low": r.eta_ci[0],
+        "eta_ci_high": r.eta_ci[1],
+        "expected_eta": r.expected_eta,
+        "arcs": float(np.mean([a.arcs for a in arcs])),
+        "counted_arcs": float(np.mean([a.counted_arcs for a in arcs])),
+        "mean_arc_ms": 1e3 * float(np.mean([a.mean_arc_s for a in arcs])),
+        "max_arc_ms": 1e3 * float(max(a.max_arc_s for a in arcs)),
+        "nq_pct": nq,
+        "nq_limit_pct": NQ_LIMIT_AC_PCT,
+        "nq_verdict": "pass" if nq <= NQ_LIMIT_AC_PCT else "fail",
+        "location_eta": [float(v) for v in loc],
+        "dynamics_key": dynamics_key(full),
+        "wall_s": time.perf_counter() - start,
+    }
+
+
+__all__ = [
+    "NQ_LIMIT_AC_PCT",
+    "ArcStats",
+    "ForceRecord",
+    "arc_lengths",
+    "arc_stats",
+    "cached_dynamics",
+    "current_series",
+    "dynamics_key",
+    "dynamics_overrides",
+    "fit_lengths",
+    "location_map",
+    "rescale_force",
+    "run_case",
+    "span_layout",
+]
