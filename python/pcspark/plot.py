@@ -171,3 +171,51 @@ __all__ += [
     "static_profile_figure",
     "elasticity_figure",
 ]
+
+
+# --- studies (issue 8) ---------------------------------------------------------------------
+
+
+def eta_vs_parameter_figure(table, parameter: str, *, group: str | None = None, paper=None):
+    """η with its confidence interval against one varied parameter of a study table, one line per
+    value of ``group``; ``paper`` an optional {value: η} of the paper's results."""
+    fig, ax = plt.subplots(figsize=(6.5, 4))
+    groups = [(None, table)] if group is None else [(g, table.filter(table[group] == g)) for g in table[group].unique(maintain_order=True)]
+    for g, t in groups:
+        x = t[parameter].to_list()
+        labels = [str(v) for v in x]
+        numeric = all(isinstance(v, (int, float)) for v in x)
+        pos = np.asarray(x, float) if numeric else np.arange(len(x))
+        eta = t["eta"].to_numpy()
+        err = np.vstack([eta - t["eta_ci_low"].to_numpy(), t["eta_ci_high"].to_numpy() - eta])
+        ax.errorbar(pos, eta, yerr=err, marker="o", capsize=3, label="pcspark" if g is None else f"{group} = {g}")
+        if not numeric:
+            ax.set_xticks(pos, labels, rotation=30 if len(x) > 5 else 0)
+    if paper:
+        keys = list(paper)
+        numeric = all(isinstance(k, (int, float)) for k in keys)
+        px = np.asarray(keys, float) if numeric else np.arange(len(keys))
+        ax.plot(px, list(paper.values()), "s--", color="tab:red", label="paper")
+    ax.set_xlabel(parameter)
+    ax.set_ylabel("spark rate η")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def location_map_figure(location_eta, span_m: float, droppers_m, *, label: str = ""):
+    """η per position in the span (bins sum to η) with the droppers and supports marked."""
+    loc = np.asarray(location_eta, float)
+    width = span_m / loc.size
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    ax.bar((np.arange(loc.size) + 0.5) * width, loc, width=width * 0.95, color="tab:blue", label=f"η per {width:.2g} m bin (Σ = {loc.sum():.4g})")
+    for i, d in enumerate(droppers_m):
+        ax.axvline(d, color="tab:gray", ls=":", lw=1, label="dropper" if i == 0 else None)
+    for i, s in enumerate((0.0, span_m)):
+        ax.axvline(s, color="k", lw=1.5, label="support" if i == 0 else None)
+    ax.set_xlabel("position in the span (m from the support)")
+    ax.set_ylabel("η contribution")
+    ax.set_title(f"Spark location map {label}".strip())
+    ax.legend(fontsize=8, loc="upper right")
+    fig.tight_layout()
+    return fig

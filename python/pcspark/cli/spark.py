@@ -1,9 +1,8 @@
-"""Commands of the spark model: demo, voltage-margin, spark-rate, materials."""
+"""Commands of the spark model: voltage-margin, spark-rate, materials."""
 
 from __future__ import annotations
 
 import json
-from importlib import resources
 
 import click
 import polars as pl
@@ -11,7 +10,6 @@ import polars as pl
 from .. import materials as _materials
 from ..series import read_series
 from ..spark import spark_rate, voltage_margin
-from ..study import material_table
 from . import main
 
 
@@ -127,21 +125,3 @@ def materials_cmd(as_json):
     with pl.Config(tbl_rows=-1, fmt_str_lengths=60, tbl_width_chars=200):
         click.echo(wires.with_columns((pl.col("hardness_pa") / 1e6).alias("hardness_mpa")).drop("hardness_pa"))
         click.echo(strips)
-
-
-def example_series_path():
-    """Path of the shipped example series (synthetic, see its header)."""
-    return resources.files("pcspark") / "data" / "example_series.csv"
-
-
-@main.command("demo")
-@click.option("--repetitions", default=20, show_default=True, help="Monte Carlo repetitions per material.")
-def demo_cmd(repetitions):
-    """Spark rate of the shipped example series for every contact-wire material."""
-    with resources.as_file(example_series_path()) as path:
-        data = read_series(path)
-    force, current = data["force_n"].to_numpy(), data["current_a"].to_numpy()
-    click.echo(f"example series: {len(force)} steps, mean force {force.mean():.1f} N, std {force.std():.1f} N, mean current {current.mean():.0f} A")
-    table = material_table(force, current, repetitions=repetitions, seed=1)
-    with pl.Config(tbl_rows=-1, float_precision=5):
-        click.echo(table.drop("contact_loss_fraction"))

@@ -194,7 +194,8 @@ def current_series(case: dict, dt_s: float, n_force: int) -> tuple[np.ndarray | 
     if kind == "grid-series":
         run = _grid_run(case["grid_config"])
         row = _state(run, state)
-        start, end = row["start_s"], row["start_s"] + row["duration_s"]
+        start = row["start_s"]
+        end = min(start + row["duration_s"], float(run.series["time_s"][-1]))
         t = start + dt_s * np.arange(int(np.floor((end - start) / dt_s)) + 1)
         values = run.current_at(np.minimum(t, end), "rms" if case["current_kind"] == "rms" else "abs")
     else:

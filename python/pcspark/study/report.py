@@ -1,0 +1,154 @@
+"""``report.md`` of `pcspark reproduce`: per table the paper's numbers, ours, the difference and
+its explanation."""
+
+from __future__ import annotations
+
+import datetime
+import os
+from pathlib import Path
+
+import numpy as np
+import polars as pl
+
+from . import paper
+
+
+def _fmt(v) -> str:
+    if v is None or (isinstance(v, float) and not np.isfinite(v)):
+        return "—"
+    if isinstance(v, list):
+        return "–".join(_fmt(x) for x in v)
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return str(v)
+
+
+def markdown_table(df: pl.DataFrame) -> str:
+    """A polars table as GitHub markdown (4 significant digits, — for missing)."""
+    head = "| " + " | ".join(df.columns) + " |"
+    rule = "|" + "---|" * len(df.columns)
+    body = ["| " + " | ".join(_fmt(v) for v in row) + " |" for row in df.iter_rows()]
+    return "\n".join([head, rule, *body])
+
+
+def _ratio(a, b) -> str:
+    ok = [x / y for x, y in zip(a, b) if x is not None and y]
+    return f"{min(ok):.2g}–{max(ok):.2g}" if ok else "—"
+
+
+def _rises(values) -> str:
+    v = [x for x in values if x is not None]
+    return "rises" if all(b >= a for a, b in zip(v, v[1:])) else "does not rise monotonically"
+
+
+def _table3(t: pl.DataFrame) -> str:
+    p = t.filter(pl.col("paper_eta").is_not_null())
+    return f"""## Table 3 / Fig. 15 — contact-wire irregularity
+
+I = {paper.STUDY_CURRENT_A:g} A, H = {paper.STUDY_HARDNESS_PA / 1e6:g} MPa ("paper" material), eq. 17 with λ = span length.
+`std_n` is the EN 50318 0–20 Hz σ, `std_unfiltered_n` the σ of the force the kernel sees;
+`eta_at_paper_std` is our kernel on our force rescaled about its mean to the paper's σ
+(kernel consistency).
+
+{markdown_table(t)}
+
+- Our η {_rises(t['eta'].to_list())} with A (trend reported, not tuned); the paper's rises too.
+- σ: the paper's {p['paper_std_n'].min():.0f}–{p['paper_std_n'].max():.0f} N is {_ratio(p['paper_std_n'].to_list(), p['std_n'].to_list())}× our
+  filtered σ and {_ratio(p['paper_std_n'].to_list(), p['std_unfiltered_n'].to_list())}× our unfiltered σ: the paper's dynamics are much rougher than an
+  EN 50318-type model (its own Table 1 gives σ = 34.9 N at 300 km/h without irregularity).
+- η ours / paper: {_ratio(p['eta'].to_list(), p['paper_eta'].to_list())}; kernel at the paper's σ / paper: {_ratio(p['eta_at_paper_std'].to_list(), p['paper_eta'].to_list())}.
+  The kernel column separates the spark model from the dynamics: what remains is the shape of
+  the force distribution (ours is not the paper's, only its σ is matched) and the step (the
+  paper's sampling is not stated).
+"""
+
+
+def _table5(t: pl.DataFrame, wind: bool) -> str:
+    status = "" if wind else (
+        "\n**Wind on the catenary arrives with issue 7**: the `eta` and `std_n` columns stay empty until it is "
+        "merged; the kernel-consistency column (calm force, A = 0, rescaled to the paper's σ of each condition) is computed.\n"
+    )
+    return f"""## Table 5 / Fig. 16 — wind (Table 4 conditions)
+
+A = 0, I = {paper.STUDY_CURRENT_A:g} A, H = {paper.STUDY_HARDNESS_PA / 1e6:g} MPa.
+{status}
+{markdown_table(t)}
+
+- Kernel at the paper's σ {_rises([r for r in t.sort('paper_std_n')['eta_at_paper_std'].to_list()])} with the paper's σ; kernel / paper: {_ratio(t['eta_at_paper_std'].to_list(), t['paper_eta'].to_list())}.
+"""
+
+
+def _table6(t: pl.DataFrame, grid_note: str) -> str:
+    return f"""## Table 6 / Figs 17–18 — operating states T1–T10
+
+Force of the A = 0.001 m case. `eta`: at the state's mean current from our vehicle–grid run (the
+paper's method); `eta_series`: the state's time-resolved RMS current, the force series cycled over
+the state's duration (`series_fit = "cycle"`); `eta_at_paper_current`: at the paper's mean current;
+`eta_kernel`: the paper's current and the force rescaled to the paper's σ of Table 3 at A = 0.001 m
+(97.79 N). {grid_note}
+
+{markdown_table(t)}
+
+- Our mean currents / the paper's: {_ratio(t['mean_current_a'].to_list(), t['paper_current_a'].to_list())}. η follows the current steeply
+  (θm ∝ I, eq. 9): the states' order by η matches their order by current.
+- At the paper's currents our η / the paper's: {_ratio(t['eta_at_paper_current'].to_list(), t['paper_eta'].to_list())}; with the paper's σ as well: {_ratio(t['eta_kernel'].to_list(), t['paper_eta'].to_list())}.
+"""
+
+
+def _table7(t: pl.DataFrame) -> str:
+    return f"""## Table 7 / Fig. 19 — contact-wire materials
+
+A = 0.001 m, I = {paper.STUDY_CURRENT_A:g} A. The hardness is the material table's (`pcspark materials`,
+sources there); the paper's Table 7 values are not in the available text, so there is no paper
+column. Eq. 9's H is the hardness of the softer member in the heated spot: hard-drawn Vickers
+values (1 000–1 600 MPa) give much higher η than the paper's 360 MPa wire.
+
+{markdown_table(t)}
+
+- η {_rises(t.sort('hardness_mpa')['eta'].to_list())} with hardness (a = √(F/(nπμH)), eq. 7: harder → smaller spots → hotter).
+"""
+
+
+def _fig20(t: pl.DataFrame) -> str:
+    f = t.filter(pl.col("current_a") == t["current_a"].min())
+    return f"""## Fig. 20 / Table 8 — contact resistance
+
+The rig's parameters of Table 8 (ρ1 = {paper.TABLE_8['rho_strip_ohm_m']:g} Ω·m, ρ2 = {paper.TABLE_8['rho_wire_ohm_m']:g} Ω·m, H = {paper.TABLE_8['hardness_pa'] / 1e6:g} MPa,
+n = 11.5), 30–130 N, 12–60 A. The figure's measured values are not in the text; the paper states
+the model's error against them (mean {paper.FIGURE_20_ERROR_PCT['mean']} %, max {paper.FIGURE_20_ERROR_PCT['max']} %). What is compared here is the
+model curve itself: R ∝ F^-1/2 and independent of current, as in the paper's eq. 2/7/8.
+
+{markdown_table(f)}
+"""
+
+
+def write_report(rep, path: Path) -> None:
+    """Write ``report.md`` for a :class:`~pcspark.study.reproduce.Reproduction`."""
+    from .reproduce import CATENARY, NUMERICS, SPEED_KMH, paper_grid_config, wind_available
+
+    overrides, reps = NUMERICS[rep.quick]
+    grid = paper_grid_config()
+    grid_note = (
+        "Currents from `paper_t1_t10.toml` (the schedule inferred from Table 6)." if grid
+        else "Currents from the shipped physical T1–T10 schedule (`examples/crh380bl_t1_t10.toml`); the schedule inferred from Table 6 is not in this build."
+    )
+    t = rep.tables
+    text = f"""# Reproduction of the paper's studies
+
+Generated by `pcspark reproduce{' --quick' if rep.quick else ''}` on {datetime.date.today()} in {rep.wall_s:.0f} s wall
+({os.cpu_count()} cores, shared with other jobs). Catenary `{CATENARY}` at {SPEED_KMH:g} km/h, numerics
+{overrides or 'shipped (h = 0.25 m, Δt = 0.5 ms, 3-D)'}, {reps} spark repetitions per case, seed 1;
+η on the unfiltered contact force of the evaluation window (two central spans) at the dynamics step.
+Choices and their reasons: `docs/reproduction.md`.
+
+{_table3(t['table3'])}
+{_table5(t['table5'], wind_available())}
+{_table6(t['table6'], grid_note)}
+{_table7(t['table7'])}
+{_fig20(t['fig20'])}
+Figures: {', '.join(f'`{p.name}`' for p in rep.figures)}.
+"""
+    path.write_text(text)
+
+
+__all__ = ["markdown_table", "write_report"]
