@@ -58,8 +58,9 @@ def test_errors_are_one_line_and_nonzero(tmp_path):
     assert p.returncode != 0 and "current_a[0] = -4 A is out of range" in p.stderr
 
 
-def test_materials_and_demo():
+def test_materials_and_demo(tmp_path):
     out = json.loads(run("materials", "--json").stdout)
     assert any(w["name"] == "cumg0.5" for w in out["wires"])
-    demo = run("demo", "--repetitions", "2").stdout
-    assert "cucr1zr" in demo and "expected_eta" in demo
+    figure = tmp_path / "demo.png"
+    demo = run("demo", "--plot", str(figure)).stdout
+    assert "grid-series:T5" in demo and "nq_pct" in demo and figure.stat().st_size > 0

@@ -3,7 +3,10 @@ machine or on a Dask cluster, and the paper's tables.
 
 One module per part: :mod:`.store` (the resumable case store, :class:`Study`), :mod:`.tables`
 (the paper's material, current and contact-resistance tables for a given force series),
-:mod:`.paper` (the paper's published numbers, the one place they are written).
+:mod:`.paper` (the paper's published numbers, the one place they are written); the chain
+(issue 8): :mod:`.schema` (case and study-file schema), :mod:`.chain` (one case: dynamics →
+current → spark kernel, arcs, location map, dynamics cache), :mod:`.run` (:func:`run_study`),
+:mod:`.reproduce` and :mod:`.report` (`pcspark reproduce`, `pcspark demo`).
 """
 
 from __future__ import annotations
@@ -11,6 +14,8 @@ from __future__ import annotations
 from .store import Study, case_key
 from .paper import PAPER_STATE_CURRENTS_A
 from .tables import contact_resistance_grid, current_table, material_table
+from .chain import dynamics_key, run_case
+from .run import run_study
 
 __all__ = [
     "Study",
@@ -19,4 +24,7 @@ __all__ = [
     "current_table",
     "contact_resistance_grid",
     "PAPER_STATE_CURRENTS_A",
+    "dynamics_key",
+    "run_case",
+    "run_study",
 ]

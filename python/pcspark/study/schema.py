@@ -79,7 +79,7 @@ STUDY_KEYS = ("base", "vary", "case", "sampling")
 
 def _type_name(types: tuple) -> str:
     names = {int: "integer", float: "number", str: "string", list: "array", dict: "table"}
-    return " or ".join(dict.fromkeys(names[t] for t in types))
+    return " or ".join(names[t] for t in types if not (t is int and float in types))
 
 
 def _check_type(path: str, value, key: Key) -> None:
