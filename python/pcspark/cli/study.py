@@ -87,7 +87,7 @@ def study_cmd(study_file, out, workers, scheduler, as_json, plot):
         click.echo(json.dumps(table.drop("location_eta").to_dicts()))
     else:
         params = [c for c in _varied(table)]
-        with pl.Config(tbl_rows=-1, float_precision=5, tbl_width_chars=200, fmt_str_lengths=40):
+        with pl.Config(tbl_rows=-1, tbl_cols=-1, float_precision=5, tbl_width_chars=250, fmt_str_lengths=40):
             click.echo(table.select(*params, *_SHOWN))
         click.echo(f"wrote {out / 'results.parquet'}")
     if plot:
@@ -128,7 +128,7 @@ def demo_cmd(plot, out):
 
     with tempfile.TemporaryDirectory() as tmp:
         result = demo(Path(out or tmp), plot=Path(plot))
-    with pl.Config(tbl_rows=-1, float_precision=5, tbl_width_chars=200, fmt_str_lengths=40):
+    with pl.Config(tbl_rows=-1, tbl_cols=-1, float_precision=5, tbl_width_chars=250, fmt_str_lengths=40):
         click.echo(result["table"])
     click.echo(result["note"])
     click.echo(f"wrote {plot}")

@@ -327,6 +327,7 @@ def run_case(case: dict, cache_dir: str | Path | None = None) -> dict:
         "mean_current_a": float(current.mean()),
         "hardness_mpa": r.parameters["hardness_pa"] / 1e6,
         "steps": r.steps,
+        "kernel_contact_loss_pct": 100.0 * r.contact_loss_fraction,
         "eta": r.eta,
         "eta_ci_low": r.eta_ci[0],
         "eta_ci_high": r.eta_ci[1],

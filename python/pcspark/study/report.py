@@ -36,6 +36,11 @@ def _ratio(a, b) -> str:
     return f"{min(ok):.2g}–{max(ok):.2g}" if ok else "—"
 
 
+def _span(values) -> str:
+    v = [x for x in values if x is not None]
+    return f"{min(v):.3g}–{max(v):.3g}" if v else "—"
+
+
 def _rises(values) -> str:
     v = [x for x in values if x is not None]
     return "rises" if all(b >= a for a, b in zip(v, v[1:])) else "does not rise monotonically"
@@ -60,6 +65,12 @@ I = {paper.STUDY_CURRENT_A:g} A, H = {paper.STUDY_HARDNESS_PA / 1e6:g} MPa ("pap
   The kernel column separates the spark model from the dynamics: what remains is the shape of
   the force distribution (ours is not the paper's, only its σ is matched) and the step (the
   paper's sampling is not stated).
+- `loss_at_paper_std_pct`: with our force shape stretched to the paper's σ about a mean of
+  ≈ 118 N, the force is ≤ 0 (contact loss, which our kernel counts as a spark, docs/model.md) {_span(p['loss_at_paper_std_pct'].to_list())} % of the time —
+  most of the kernel column's η. The paper's own η (2.5–3.3 %) and its Table 1 (no contact loss)
+  are only consistent with a force distribution that rarely reaches zero, i.e. a σ of ≈ 100 N
+  would need a higher mean force or a strongly skewed distribution: under a near-Gaussian force
+  and with contact loss counted as sparking, the paper's σ and η do not fit together.
 """
 
 

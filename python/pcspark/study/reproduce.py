@@ -44,10 +44,13 @@ def wind_available() -> bool:
 
 
 def paper_grid_config() -> str | None:
-    """The schedule inferred from the paper's Table 6 (``paper_t1_t10.toml``) when shipped, else
-    None (the physical default schedule)."""
-    path = resources.files("pcspark").joinpath("data", "paper_t1_t10.toml")
-    return str(path) if path.is_file() else None
+    """The schedule inferred from the paper's Table 6 (``paper_t1_t10.toml``, package data or the
+    repository's ``examples/``) when present, else None (the physical default schedule)."""
+    candidates = [
+        resources.files("pcspark").joinpath("data", "paper_t1_t10.toml"),
+        Path(__file__).resolve().parents[3] / "examples" / "paper_t1_t10.toml",
+    ]
+    return next((str(p) for p in candidates if p.is_file()), None)
 
 
 def _alloys() -> list[str]:
@@ -101,6 +104,7 @@ def table3(t: pl.DataFrame) -> pl.DataFrame:
             "eta": r["eta"], "eta_ci": _ci(r), "arcs": r["arcs"], "nq_pct": r["nq_pct"],
             "paper_std_n": p[0] if p else None, "paper_eta": p[1] if p else None,
             "eta_at_paper_std": _get(kc.get(key), "eta"),
+            "loss_at_paper_std_pct": _get(kc.get(key), "kernel_contact_loss_pct"),
         })
     return pl.DataFrame(rows)
 
@@ -111,6 +115,7 @@ def table5(t: pl.DataFrame) -> pl.DataFrame:
         "condition": w, "std_n": _get(ours.get(w), "std_n"), "std_unfiltered_n": _get(ours.get(w), "std_unfiltered_n"),
         "eta": _get(ours.get(w), "eta"), "eta_ci": _ci(ours.get(w)),
         "paper_std_n": s, "paper_eta": e, "eta_at_paper_std": kc[w]["eta"],
+        "loss_at_paper_std_pct": kc[w]["kernel_contact_loss_pct"],
     } for w, (s, e) in paper.TABLE_5.items()]
     return pl.DataFrame(rows, schema_overrides={"std_n": pl.Float64, "std_unfiltered_n": pl.Float64, "eta": pl.Float64, "eta_ci": pl.List(pl.Float64)})
 
