@@ -20,7 +20,7 @@ class _Bar:
     def __init__(self, label: str):
         self.label, self.bar, self.done = label, None, 0
 
-    def __call__(self, done: int, total: int) -> None:
+    def __call__(self, done: int, total: int, *_) -> None:
         if self.bar is None:
             self.bar = click.progressbar(length=total, label=self.label, file=click.get_text_stream("stderr"), show_pos=True)
             self.bar.__enter__()
@@ -30,6 +30,7 @@ class _Bar:
     def close(self) -> None:
         if self.bar is not None:
             self.bar.__exit__(None, None, None)
+            self.bar = None
 
 
 def _client(scheduler: str | None):
@@ -70,17 +71,19 @@ def _study_plots(table: pl.DataFrame, cases: list[dict], out: Path) -> list[Path
 @click.option("--scheduler", help="Dask scheduler address tcp://HOST:PORT (beyond this machine).")
 @click.option("--json", "as_json", is_flag=True, help="Print the results as JSON rows.")
 @click.option("--plot", is_flag=True, help="Write η against each varied parameter and the location map to DIR.")
-def study_cmd(study_file, out, workers, scheduler, as_json, plot):
+@click.option("--retry-failed", is_flag=True, help="Run again the cases stored as failed.")
+def study_cmd(study_file, out, workers, scheduler, as_json, plot, retry_failed):
     """Run (or resume) a study: dynamics + current + spark rate for every case of STUDY_FILE."""
     from ..study.run import make_study, run_study
 
     out = Path(out)
-    bar = _Bar("cases")
+    bars = _Bar("dynamics runs"), _Bar("cases")
     client = _client(scheduler)
     try:
-        table = run_study(study_file, out=out, workers=workers, client=client, progress=bar)
+        table = run_study(study_file, out=out, workers=workers, client=client, progress=bars[1], dynamics_progress=bars[0], retry_failed=retry_failed)
     finally:
-        bar.close()
+        for bar in bars:
+            bar.close()
         if client is not None:
             client.close()
     if as_json:
@@ -104,11 +107,12 @@ def reproduce_cmd(out, quick, workers, as_json):
     """The paper's studies (Tables 3, 5, 6, 7, Figures 15–20) beside the paper's numbers."""
     from ..study.reproduce import reproduce
 
-    bar = _Bar("cases")
+    bars = _Bar("dynamics runs"), _Bar("cases")
     try:
-        result = reproduce(out=Path(out), quick=quick, workers=workers, progress=bar)
+        result = reproduce(out=Path(out), quick=quick, workers=workers, progress=bars[1], dynamics_progress=bars[0])
     finally:
-        bar.close()
+        for bar in bars:
+            bar.close()
     if as_json:
         click.echo(json.dumps(result.to_json()))
     else:

@@ -281,7 +281,10 @@ def span_layout(case: dict) -> tuple[float, list[float]]:
 
 def _spark_kwargs(case: dict) -> dict:
     names = ("material", "strip", "hardness_pa", "rho_strip_ohm_m", "rho_wire_ohm_m", "boiling_k", "mu", "lorenz", "theta0_k")
-    return {n: case[n] for n in names}
+    kwargs = {n: case[n] for n in names}
+    if case["hardness_basis"] is not None:  # the Table 7 basis (pcspark.materials.HARDNESS_BASES)
+        kwargs["hardness_basis"] = case["hardness_basis"]
+    return kwargs
 
 
 def rescale_force(force_n: np.ndarray, std_n: float) -> np.ndarray:

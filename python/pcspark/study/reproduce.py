@@ -18,6 +18,7 @@ from typing import Callable
 import numpy as np
 import polars as pl
 
+from ..errors import SimulationError
 from ..materials import wire_materials
 from . import paper
 from .run import run_study
@@ -149,6 +150,15 @@ def fig20() -> pl.DataFrame:
     return g
 
 
+def _raise_failures(study: pl.DataFrame) -> None:
+    """Failed cases (stored as errors by the study store) stop the report: it needs every case."""
+    if "error" in study.columns:
+        failed = study.filter(pl.col("error").is_not_null())
+        if failed.height:
+            lines = "; ".join(f"{r['label']}: {r['error']}" for r in failed.head(5).iter_rows(named=True))
+            raise SimulationError(f"{failed.height} reproduction case(s) failed: {lines} (a rerun retries them)")
+
+
 @dataclass
 class Reproduction:
     """The reproduced tables (polars), the figures written, the wall time."""
@@ -248,7 +258,7 @@ def _figures(rep: Reproduction, out: Path) -> list[Path]:
 
 def reproduce(
     *, out: str | Path = "reproduction", quick: bool = False, workers: int | None = None,
-    progress: Callable[[int, int], None] | None = None,
+    progress: Callable[[int, int], None] | None = None, dynamics_progress: Callable[[int, int], None] | None = None,
 ) -> Reproduction:
     """Run the paper's studies and write ``out/report.md`` and one PNG per figure."""
     from .report import write_report
@@ -256,7 +266,8 @@ def reproduce(
     start = time.perf_counter()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    study = run_study({"case": _cases(quick)}, out=out / "study", workers=workers, progress=progress)
+    study = run_study({"case": _cases(quick)}, out=out / "study", workers=workers, progress=progress, dynamics_progress=dynamics_progress, retry_failed=True)
+    _raise_failures(study)
     tables = {"table3": table3(study), "table5": table5(study), "table6": table6(study), "table7": table7(study), "fig20": fig20()}
     rep = Reproduction(tables, quick=quick, study=study)
     rep.figures = _figures(rep, out)

@@ -10,8 +10,8 @@ from typing import Callable
 
 import polars as pl
 
-from .chain import run_case
-from .schema import load_study
+from .chain import cached_dynamics, dynamics_key, run_case
+from .schema import CASE_KEYS, load_study, with_defaults
 from .store import Study
 
 #: The result columns of ``results.parquet`` (beside each case's parameters).
@@ -21,16 +21,34 @@ RESULT_COLUMNS = (
 )
 
 
-def _run_options(study: Study, workers: int | None, results: Path) -> dict:
-    """``workers``/``results`` for Study.run where the store supports them (issue 10); until
-    then cases run one after the other in this process."""
+def _run_options(study: Study, workers: int | None, results: Path | None, retry_failed: bool = False) -> dict:
+    """``workers``/``results``/``retry_failed`` for Study.run where the store supports them
+    (issue 10); until then cases run one after the other in this process."""
     accepted = inspect.signature(study.run).parameters
-    options = {}
+    options = {"retry_failed": True} if retry_failed and "retry_failed" in accepted else {}
     if "workers" in accepted:
         options["workers"] = workers
-    if "results" in accepted:
+    if "results" in accepted and results is not None:
         options["results"] = results
     return options
+
+
+def fill_cache(case: dict, cache_dir: str) -> dict:
+    """Run (or find) the dynamics of a case in the cache; the result names its key."""
+    cached_dynamics(with_defaults(case), Path(cache_dir))
+    return {"dynamics_key": dynamics_key(case)}
+
+
+def dynamics_study(cases: list[dict], out: Path) -> Study:
+    """The distinct dynamics runs of ``cases`` (one case per dynamics key, dynamics keys only) as
+    a study of their own (``out/dynamics.jsonl``): run first, side by side, so the spark cases
+    all hit the cache and no two workers compute the same run."""
+    names = [n for n, k in CASE_KEYS.items() if k.dynamics]
+    unique = {}
+    for case in cases:
+        unique.setdefault(dynamics_key(case), {n: case[n] for n in names if n in case})
+    runner = functools.partial(fill_cache, cache_dir=str(out / "dynamics_cache"))
+    return Study(list(unique.values()), runner, out / "dynamics.jsonl")
 
 
 def make_study(source, out: str | Path) -> Study:
@@ -49,19 +67,25 @@ def run_study(
     workers: int | None = None,
     client=None,
     progress: Callable[[int, int], None] | None = None,
+    dynamics_progress: Callable[[int, int], None] | None = None,
+    retry_failed: bool = False,
 ) -> pl.DataFrame:
     """Run (or resume) a study given as a TOML path or a mapping; returns the polars table (one
     row per case: its parameters then the results) and writes ``out/results.parquet``.
 
     ``workers`` cases run side by side (None: every core) where the store supports it;
-    ``client`` is an optional ``dask.distributed.Client``.
+    ``client`` is an optional ``dask.distributed.Client``; ``retry_failed`` reruns cases stored
+    as failed. The distinct dynamics runs go first
+    (:func:`dynamics_study`, ``dynamics_progress``), then the cases (``progress``).
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     study = make_study(source, out)
-    table = study.run(client=client, progress=progress, **_run_options(study, workers, out / "results.parquet"))
+    dynamics = dynamics_study(study.pending(), out)
+    dynamics.run(client=client, progress=dynamics_progress, **_run_options(dynamics, workers, None, retry_failed))
+    table = study.run(client=client, progress=progress, **_run_options(study, workers, out / "results.parquet", retry_failed))
     table.write_parquet(out / "results.parquet")
     return table
 
 
-__all__ = ["RESULT_COLUMNS", "make_study", "run_study"]
+__all__ = ["RESULT_COLUMNS", "dynamics_study", "fill_cache", "make_study", "run_study"]

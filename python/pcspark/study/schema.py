@@ -58,6 +58,7 @@ CASE_KEYS: dict[str, Key] = {
     "series_fit": Key((str,), "cycle", False, "lengths differ: 'cycle' the shorter series to the longer, or 'cut' both to the shorter"),
     "material": Key((str,), "paper", False, "contact-wire material (pcspark materials)"),
     "strip": Key((str,), "metal-impregnated-carbon", False, "strip material"),
+    "hardness_basis": Key((str,), None, False, "which hardness an alloy's H is (pcspark.materials.HARDNESS_BASES; default: the library's)"),
     "hardness_pa": Key(_NUMBER, None, False, "override of the material's hardness H, Pa (eq. 7)"),
     "rho_strip_ohm_m": Key(_NUMBER, None, False, "override of ρ1, Ω·m"),
     "rho_wire_ohm_m": Key(_NUMBER, None, False, "override of ρ2, Ω·m"),
@@ -111,6 +112,12 @@ def _check_names(path: str, name: str, value) -> None:
             strip_resistivity(value)
     except ValueError as exc:
         raise ConfigError(f"{path} = {value!r}: {exc}") from None
+    if name == "hardness_basis":
+        from .. import materials
+
+        bases = getattr(materials, "HARDNESS_BASES", ())
+        if value not in bases:
+            raise ConfigError(f"{path} = {value!r}: allowed {', '.join(bases) or 'nothing yet (the Table 7 hardness basis arrives with issue 8)'}")
     if name == "current_kind" and value not in CURRENT_KINDS:
         raise ConfigError(f"{path} = {value!r}: allowed {', '.join(CURRENT_KINDS)}")
     if name == "series_fit" and value not in SERIES_FITS:
