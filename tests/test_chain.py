@@ -31,7 +31,7 @@ BASE = {"dynamics_overrides": SHORT, "repetitions": 4, "seed": 3}
 
 def _without_wall(t: pl.DataFrame) -> pl.DataFrame:
     """The table without the wall times, columns in name order."""
-    return t.drop("wall_s").select(sorted(c for c in t.columns if c != "wall_s"))
+    return t.select(sorted(c for c in t.columns if c not in ("wall_s", "dynamics_wall_s")))
 
 
 # --- arcs, NQ, location map, resampling: hand-made series -------------------------------------

@@ -344,6 +344,7 @@ def run_case(case: dict, cache_dir: str | Path | None = None) -> dict:
         "nq_verdict": "pass" if nq <= NQ_LIMIT_AC_PCT else "fail",
         "location_eta": [float(v) for v in loc],
         "dynamics_key": dynamics_key(full),
+        "dynamics_wall_s": float(record.info.get("wall_s", 0.0)),
         "wall_s": time.perf_counter() - start,
     }
 
