@@ -8,13 +8,15 @@ One module per part: :mod:`.store` (the resumable case store, :class:`Study`), :
 
 from __future__ import annotations
 
-from .store import Study, case_key
+from .store import ProgressBar, StoreWarning, Study, case_key
 from .paper import PAPER_STATE_CURRENTS_A
 from .tables import contact_resistance_grid, current_table, material_table
 
 __all__ = [
     "Study",
     "case_key",
+    "ProgressBar",
+    "StoreWarning",
     "material_table",
     "current_table",
     "contact_resistance_grid",

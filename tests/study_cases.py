@@ -1,0 +1,39 @@
+"""Module-level case functions for the study tests (worker processes import them by name)."""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time
+from pathlib import Path
+
+#: Seconds each case sleeps (set in a driver process to make it slow enough to kill mid-way).
+SLEEP_ENV = "PCSPARK_TEST_CASE_SLEEP_S"
+
+
+def smooth(case: dict) -> dict:
+    """A deterministic function of the case; raises for x < 0 unless the file case["fixed"] exists."""
+    time.sleep(float(os.environ.get(SLEEP_ENV, "0")))
+    x = float(case["x"])
+    if x < 0 and not Path(case.get("fixed", "/nonexistent")).exists():
+        raise ValueError(f"x = {x} is negative")
+    return {"y": math.sin(x) + 0.1 * x * x, "label": f"case{case['x']}"}
+
+
+def dies_for_x_7(case: dict) -> dict:
+    """Kills its own worker process for x == 7 (a crash no exception can report)."""
+    if case["x"] == 7:
+        os._exit(3)
+    return smooth(case)
+
+
+def drive(cases_n: int, store: str, workers: int) -> None:
+    """The driver of the SIGKILL test: a study of `cases_n` cases of :func:`smooth`."""
+    from pcspark.study import Study
+
+    Study([{"x": i} for i in range(cases_n)], smooth, store).run(workers=workers)
+
+
+if __name__ == "__main__":
+    drive(int(sys.argv[1]), sys.argv[2], int(sys.argv[3]))
