@@ -11,7 +11,7 @@ current → spark kernel, arcs, location map, dynamics cache), :mod:`.run` (:fun
 
 from __future__ import annotations
 
-from .store import Study, case_key
+from .store import ProgressBar, StoreWarning, Study, case_key
 from .paper import PAPER_STATE_CURRENTS_A
 from .tables import contact_resistance_grid, current_table, material_table
 from .chain import dynamics_key, run_case
@@ -20,6 +20,8 @@ from .run import run_study
 __all__ = [
     "Study",
     "case_key",
+    "ProgressBar",
+    "StoreWarning",
     "material_table",
     "current_table",
     "contact_resistance_grid",
