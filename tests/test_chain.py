@@ -243,7 +243,7 @@ def test_reproduce_writes_every_table_figure_and_the_report(tmp_path, monkeypatc
     from pcspark.study import reproduce as rp
 
     monkeypatch.setitem(rp.NUMERICS, True, (SHORT, 2))
-    rep = rp.reproduce(out=tmp_path, quick=True)
+    rep = rp.reproduce(out=tmp_path, quick=True, workers=1)
     doc = rep.to_json()
     assert set(doc["tables"]) == {"table3", "table5", "table6", "table7", "fig20"} and doc["wall_s"] > 0
     assert len(doc["tables"]["table6"]) == 10 and len(doc["tables"]["table5"]) == 6
