@@ -83,6 +83,8 @@ def test_grid_series_current_is_the_state_window_of_the_grid_run():
     t = t5["start_s"] + 0.01 * np.arange(current.size)
     assert current.size == int(t5["duration_s"] / 0.01) + 1
     np.testing.assert_allclose(current, run.current_at(np.minimum(t, run.series["time_s"][-1])))
+    _, waveform = chain.current_series({**case, "current_kind": "instantaneous"}, dt_s=0.01, n_force=10)
+    np.testing.assert_allclose(waveform, run.current_at(np.minimum(t, run.series["time_s"][-1]), "abs"))
     _, mean = chain.current_series({**case, "current": "grid:T5"}, dt_s=0.01, n_force=10)
     np.testing.assert_allclose(mean, t5["mean_current_a"])
 
