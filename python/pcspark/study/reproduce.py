@@ -21,7 +21,7 @@ import polars as pl
 from ..errors import SimulationError
 from ..materials import wire_materials
 from . import paper
-from .run import run_study
+from .run import make_study, run_study
 from .tables import contact_resistance_grid
 
 CATENARY = "en50318_2002"
@@ -168,6 +168,7 @@ class Reproduction:
     wall_s: float = 0.0
     quick: bool = False
     study: pl.DataFrame | None = None
+    reused_cases: int = 0
 
     def to_json(self) -> dict:
         """``{"tables": {"table3": [...], ...}, "wall_s": ...}`` (issue 8)."""
@@ -266,10 +267,12 @@ def reproduce(
     start = time.perf_counter()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    study = run_study({"case": _cases(quick)}, out=out / "study", workers=workers, progress=progress, dynamics_progress=dynamics_progress, retry_failed=True)
+    cases = {"case": _cases(quick)}
+    reused = len(make_study(cases, out / "study").finished())
+    study = run_study(cases, out=out / "study", workers=workers, progress=progress, dynamics_progress=dynamics_progress, retry_failed=True)
     _raise_failures(study)
     tables = {"table3": table3(study), "table5": table5(study), "table6": table6(study), "table7": table7(study), "fig20": fig20()}
-    rep = Reproduction(tables, quick=quick, study=study)
+    rep = Reproduction(tables, quick=quick, study=study, reused_cases=reused)
     rep.figures = _figures(rep, out)
     rep.wall_s = time.perf_counter() - start
     write_report(rep, out / "report.md")
