@@ -191,6 +191,7 @@ def _figures(rep: Reproduction, out: Path) -> list[Path]:
 
     def save(fig, name):
         path = out / name
+        fig.tight_layout()
         fig.savefig(path, dpi=120)
         plt.close(fig)
         written.append(path)
@@ -241,7 +242,7 @@ def _figures(rep: Reproduction, out: Path) -> list[Path]:
     ax2.plot(t7["material"], t7["hardness_mpa"], "k^", label="hardness H (MPa)")
     ax2.set_ylabel("H (MPa)")
     ax.set_ylabel("spark rate η")
-    ax.tick_params(axis="x", rotation=30)
+    plt.setp(ax.get_xticklabels(), rotation=30, ha="right")
     ax.set_title("Fig. 19: η per contact-wire material")
     save(fig, "fig19_materials.png")
 
