@@ -168,7 +168,7 @@ def test_a_second_driver_on_the_same_store_is_refused(tmp_path):
 def test_a_sigkilled_driver_loses_no_finished_case_and_the_rerun_equals_an_uninterrupted_one(tmp_path, smooth_reference):
     """A real driver process with two worker processes, SIGKILLed mid-study."""
     store = tmp_path / "s.jsonl"
-    env = {**os.environ, study_cases.SLEEP_ENV: "0.05", "PYTHONPATH": str(Path(__file__).parent)}
+    env = {**os.environ, study_cases.SLEEP_ENV: "0.05", "PYTHONPATH": os.pathsep.join(filter(None, [str(Path(__file__).parent), os.environ.get("PYTHONPATH")]))}
     driver = subprocess.Popen([sys.executable, study_cases.__file__, str(len(SMOOTH)), str(store), "2"], env=env, start_new_session=True)
     try:
         deadline = time.monotonic() + 60
