@@ -17,8 +17,9 @@ def test_spark_rate_rises_with_current_like_table_6():
 
 
 def test_material_table_orders_by_hardness():
+    # Eq. 9: θm² − θ0² ∝ H (ρ1 + ρ2)², so η rises with H and, at equal H, with ρ2.
     t = material_table(FORCE, np.full(FORCE.size, 300.0), repetitions=2)
-    by_h = t.sort("hardness_mpa")["expected_eta"].to_numpy()
+    by_h = t.sort(["hardness_mpa", "rho_wire_ohm_m"])["expected_eta"].to_numpy()
     assert np.all(np.diff(by_h) >= -1e-12) and t.height == len(pcspark.wire_materials())
 
 

@@ -1,4 +1,11 @@
-"""Contact-wire and strip materials (the table lives in the Rust core, with sources)."""
+"""Contact-wire and strip materials (the table lives in the Rust core, with sources).
+
+Eq. 9's H is the hardness of the softer member in the heated spot. An alloy's H depends on the
+*hardness basis* (docs/model.md, "Hardness basis"): ``"paper-scaled"`` (default) is the paper's
+360 MPa times the alloy's hard-drawn Vickers hardness over that of hard-drawn Cu-ETP (110 HV);
+``"hard-drawn"`` is the cold wire's as-delivered 9.807 MPa · HV. The paper's own materials
+(``paper``, ``rig``) are given by their H, the same on every basis (``hardness_basis = "given"``).
+"""
 
 from __future__ import annotations
 
@@ -23,6 +30,10 @@ class WireMaterial:
         Wire resistivity ρ2, Ω·m.
     boiling_k : float
         Boiling point θG, K (2835 K for copper and its dilute alloys).
+    vickers_hv : float or None
+        Hard-drawn Vickers hardness of a built-in alloy (None when given by its H).
+    hardness_basis : str
+        The basis ``hardness_pa`` is on (``"given"`` for a material given by its H).
     """
 
     name: str
@@ -32,11 +43,18 @@ class WireMaterial:
     family: str = "user"
     solidus_k: float | None = None
     source: str = "user-defined"
+    vickers_hv: float | None = None
+    hardness_basis: str = "given"
 
 
-def wire_material(name: str) -> WireMaterial:
-    """The built-in contact-wire material ``name`` (case-insensitive)."""
-    d = _core.wire_material(name)
+#: The hardness bases, the default first.
+HARDNESS_BASES: tuple[str, ...] = tuple(_core.hardness_bases())
+DEFAULT_HARDNESS_BASIS = HARDNESS_BASES[0]
+
+
+def wire_material(name: str, hardness_basis: str = DEFAULT_HARDNESS_BASIS) -> WireMaterial:
+    """The built-in contact-wire material ``name`` (case-insensitive), H on ``hardness_basis``."""
+    d = _core.wire_material(name, hardness_basis)
     return WireMaterial(**d)
 
 
@@ -45,10 +63,10 @@ def strip_resistivity(name: str) -> float:
     return _core.strip_resistivity(name)
 
 
-def wire_materials() -> pl.DataFrame:
-    """The built-in contact-wire table: name, family, hardness_pa, resistivity_ohm_m, boiling_k,
-    solidus_k, source."""
-    return pl.DataFrame(_core.wire_materials())
+def wire_materials(hardness_basis: str = DEFAULT_HARDNESS_BASIS) -> pl.DataFrame:
+    """The built-in contact-wire table: name, family, hardness_pa (on ``hardness_basis``),
+    vickers_hv, hardness_basis, resistivity_ohm_m, boiling_k, solidus_k, source."""
+    return pl.DataFrame(_core.wire_materials(hardness_basis))
 
 
 def strip_materials() -> pl.DataFrame:
@@ -56,4 +74,12 @@ def strip_materials() -> pl.DataFrame:
     return pl.DataFrame(_core.strip_materials())
 
 
-__all__ = ["WireMaterial", "wire_material", "strip_resistivity", "wire_materials", "strip_materials"]
+__all__ = [
+    "HARDNESS_BASES",
+    "DEFAULT_HARDNESS_BASIS",
+    "WireMaterial",
+    "wire_material",
+    "strip_resistivity",
+    "wire_materials",
+    "strip_materials",
+]

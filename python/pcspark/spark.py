@@ -17,7 +17,7 @@ import polars as pl
 from . import _core
 from ._arrays import broadcast, series
 from .errors import ParameterError
-from .materials import WireMaterial, strip_resistivity, wire_material
+from .materials import DEFAULT_HARDNESS_BASIS, HARDNESS_BASES, WireMaterial, strip_resistivity, wire_material
 
 DEFAULT_MATERIAL = "paper"
 DEFAULT_STRIP = "metal-impregnated-carbon"
@@ -138,10 +138,17 @@ class SpotCounts:
     maximum: int = 20
 
 
-def _resolve_pair(material, strip, hardness_pa, rho_strip_ohm_m, rho_wire_ohm_m, boiling_k):
+def _resolve_pair(material, strip, hardness_pa, rho_strip_ohm_m, rho_wire_ohm_m, boiling_k, hardness_basis):
     if material is None:
         material = DEFAULT_MATERIAL
-    wire = material if isinstance(material, WireMaterial) else wire_material(str(material))
+    if isinstance(material, WireMaterial):
+        wire = material  # given by its H: the basis does not apply, but must still be a basis
+        if str(hardness_basis).lower() not in HARDNESS_BASES:
+            raise ParameterError(
+                f"hardness_basis = {hardness_basis!r} is not one of {', '.join(HARDNESS_BASES)}"
+            )
+    else:
+        wire = wire_material(str(material), hardness_basis)
     rho1 = strip_resistivity(strip or DEFAULT_STRIP) if rho_strip_ohm_m is None else rho_strip_ohm_m
     return {
         "hardness_pa": float(wire.hardness_pa if hardness_pa is None else hardness_pa),
@@ -149,6 +156,7 @@ def _resolve_pair(material, strip, hardness_pa, rho_strip_ohm_m, rho_wire_ohm_m,
         "rho_wire_ohm_m": float(wire.resistivity_ohm_m if rho_wire_ohm_m is None else rho_wire_ohm_m),
         "boiling_k": float(wire.boiling_k if boiling_k is None else boiling_k),
         "material": wire.name,
+        "hardness_basis": "given" if hardness_pa is not None else wire.hardness_basis,
     }
 
 
@@ -224,6 +232,7 @@ def spark_rate(
     material: str | WireMaterial | None = None,
     strip: str | None = None,
     hardness_pa: float | None = None,
+    hardness_basis: str = DEFAULT_HARDNESS_BASIS,
     rho_strip_ohm_m: float | None = None,
     rho_wire_ohm_m: float | None = None,
     boiling_k: float | None = None,
@@ -245,7 +254,10 @@ def spark_rate(
     e.g. the RMS envelope). ``F ≤ 0`` is a loss of contact and counts as a spark (an arc).
     ``material`` names a contact-wire material (default: the paper's study case, H = 360 MPa) or
     is a :class:`WireMaterial`; ``strip`` names the strip (default: metal-impregnated carbon,
-    ρ1 = 7e-6 Ω·m). Explicit ``hardness_pa``, ``rho_*`` and ``boiling_k`` override both.
+    ρ1 = 7e-6 Ω·m). ``hardness_basis`` says which hardness a built-in alloy's H is
+    (``"paper-scaled"``: 360 MPa × HV / 110 HV of hard-drawn Cu-ETP, the default;
+    ``"hard-drawn"``: 9.807 MPa × HV; see :mod:`pcspark.materials`). Explicit ``hardness_pa``,
+    ``rho_*`` and ``boiling_k`` override both.
 
     Repetition r uses the random stream (seed, r), so runs can be split into batches (``batch``,
     ``first_repetition``) and resumed with identical results; ``progress(done, total)`` is called
@@ -258,7 +270,9 @@ def spark_rate(
         raise ParameterError(f"repetitions = {reps} - is out of range: allowed [1, inf) -")
     seed = _non_negative_int("seed", seed)
     first = _non_negative_int("first_repetition", first_repetition)
-    pair = _resolve_pair(material, strip, hardness_pa, rho_strip_ohm_m, rho_wire_ohm_m, boiling_k)
+    pair = _resolve_pair(
+        material, strip, hardness_pa, rho_strip_ohm_m, rho_wire_ohm_m, boiling_k, hardness_basis
+    )
     model = _core.SparkModel(
         hardness_pa=pair["hardness_pa"],
         rho_strip_ohm_m=pair["rho_strip_ohm_m"],

@@ -42,10 +42,10 @@ pub enum Error {
         /// Its length.
         second_len: usize,
     },
-    /// A material name that is not in the table.
+    /// A name that is not in its table (a material, a hardness basis).
     #[error("unknown {kind} '{name}'; known: {known}")]
     UnknownMaterial {
-        /// `contact-wire material` or `strip material`.
+        /// `contact-wire material`, `strip material` or `hardness basis`.
         kind: String,
         /// The requested name.
         name: String,

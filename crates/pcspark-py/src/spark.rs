@@ -220,11 +220,19 @@ impl PySparkModel {
     }
 }
 
+/// The `hardness_basis` of a material given by its H (the paper's study wire and rig).
+const GIVEN_HARDNESS: &str = "given";
+
 fn wire_dict<'py>(py: Python<'py>, m: &materials::WireMaterial) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("name", &m.name)?;
     d.set_item("family", &m.family)?;
     d.set_item("hardness_pa", m.hardness_pa)?;
+    d.set_item("vickers_hv", m.vickers_hv)?;
+    d.set_item(
+        "hardness_basis",
+        m.hardness_basis.map_or(GIVEN_HARDNESS, |b| b.name()),
+    )?;
     d.set_item("resistivity_ohm_m", m.resistivity_ohm_m)?;
     d.set_item("boiling_k", m.boiling_k)?;
     d.set_item("solidus_k", m.solidus_k)?;
@@ -242,13 +250,17 @@ fn eta_interval(
     Ok(rate::eta_interval(sparks.as_slice()?, steps, level)?)
 }
 
-/// The built-in contact-wire table as a list of dicts.
+/// The built-in contact-wire table as a list of dicts, the alloys' H on `hardness_basis`.
 #[pyfunction]
-fn wire_materials(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
-    materials::wire_materials()
+fn wire_materials<'py>(
+    py: Python<'py>,
+    hardness_basis: &str,
+) -> PyPcResult<Vec<Bound<'py, PyDict>>> {
+    let basis = materials::HardnessBasis::parse(hardness_basis)?;
+    Ok(materials::wire_materials_on(basis)
         .iter()
         .map(|m| wire_dict(py, m))
-        .collect()
+        .collect::<PyResult<_>>()?)
 }
 
 /// The built-in strip table as a list of dicts.
@@ -266,11 +278,22 @@ fn strip_materials(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
         .collect()
 }
 
-/// One contact-wire material by name (error lists the known names).
+/// One contact-wire material by name, H on `hardness_basis` (errors list the known names).
 #[pyfunction]
-fn wire_material<'py>(py: Python<'py>, name: &str) -> PyPcResult<Bound<'py, PyDict>> {
-    let m = materials::wire_material(name)?;
+fn wire_material<'py>(
+    py: Python<'py>,
+    name: &str,
+    hardness_basis: &str,
+) -> PyPcResult<Bound<'py, PyDict>> {
+    let basis = materials::HardnessBasis::parse(hardness_basis)?;
+    let m = materials::wire_material_on(name, basis)?;
     Ok(wire_dict(py, &m)?)
+}
+
+/// The hardness bases' names, the default first.
+#[pyfunction]
+fn hardness_bases() -> Vec<&'static str> {
+    materials::HardnessBasis::ALL.map(|b| b.name()).to_vec()
 }
 
 /// Strip resistivity by name.
@@ -290,6 +313,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(strip_materials, m)?)?;
     m.add_function(wrap_pyfunction!(wire_material, m)?)?;
     m.add_function(wrap_pyfunction!(strip_resistivity, m)?)?;
+    m.add_function(wrap_pyfunction!(hardness_bases, m)?)?;
     m.add_class::<PySparkModel>()?;
     Ok(())
 }

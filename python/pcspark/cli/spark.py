@@ -74,6 +74,7 @@ def _run_with_progress(force, current, repetitions, **kw):
 @click.option("--material", default="paper", show_default=True, help="Contact-wire material (see `pcspark materials`).")
 @click.option("--strip", default="metal-impregnated-carbon", show_default=True, help="Strip material.")
 @click.option("--hardness-pa", type=float, help="Override the hardness H, Pa.")
+@click.option("--hardness-basis", type=click.Choice(_materials.HARDNESS_BASES), default=_materials.DEFAULT_HARDNESS_BASIS, show_default=True, help="Which hardness an alloy's H is (docs/model.md).")
 @click.option("--repetitions", default=10, show_default=True, help="Monte Carlo repetitions.")
 @click.option("--seed", default=0, show_default=True, help="Random seed.")
 @click.option("--threads", type=int, help="Worker threads (default: all cores).")
@@ -81,7 +82,7 @@ def _run_with_progress(force, current, repetitions, **kw):
 @click.option("--current-column", help="Name of the current column (A).")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
 @click.option("--plot", type=click.Path(dir_okay=False), help="Write force, current and sparks to this PNG.")
-def spark_rate_cmd(input_path, material, strip, hardness_pa, repetitions, seed, threads, force_column, current_column, as_json, plot):
+def spark_rate_cmd(input_path, material, strip, hardness_pa, hardness_basis, repetitions, seed, threads, force_column, current_column, as_json, plot):
     """Spark rate η = p/k of a contact-force and current series (Figure 13, eq. 16)."""
     data = read_series(input_path, force_column=force_column, current_column=current_column)
     r = _run_with_progress(
@@ -91,6 +92,7 @@ def spark_rate_cmd(input_path, material, strip, hardness_pa, repetitions, seed, 
         material=material,
         strip=strip,
         hardness_pa=hardness_pa,
+        hardness_basis=hardness_basis,
         seed=seed,
         n_threads=threads,
     )
@@ -104,6 +106,8 @@ def spark_rate_cmd(input_path, material, strip, hardness_pa, repetitions, seed, 
             "repetitions": r.repetitions,
             "seed": r.seed,
             "material": r.parameters["material"],
+            "hardness_pa": r.parameters["hardness_pa"],
+            "hardness_basis": r.parameters["hardness_basis"],
         }
         click.echo(json.dumps(out))
     else:
@@ -117,15 +121,21 @@ def spark_rate_cmd(input_path, material, strip, hardness_pa, repetitions, seed, 
 
 
 @main.command("materials")
+@click.option("--hardness-basis", type=click.Choice(_materials.HARDNESS_BASES), default=_materials.DEFAULT_HARDNESS_BASIS, show_default=True, help="Which hardness the alloys' H is (docs/model.md).")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
-def materials_cmd(as_json):
-    """List the built-in contact-wire and strip materials with their sources."""
-    wires, strips = _materials.wire_materials(), _materials.strip_materials()
+def materials_cmd(hardness_basis, as_json):
+    """List the built-in contact-wire and strip materials with their sources.
+
+    H is eq. 9's hardness in the heated spot on the chosen basis; vickers_hv is the alloy's
+    hard-drawn hardness it is derived from; "given" marks the paper's own materials."""
+    wires, strips = _materials.wire_materials(hardness_basis), _materials.strip_materials()
     if as_json:
         click.echo(json.dumps({"wires": wires.to_dicts(), "strips": strips.to_dicts()}))
         return
-    with pl.Config(tbl_rows=-1, fmt_str_lengths=60, tbl_width_chars=200):
-        click.echo(wires.with_columns((pl.col("hardness_pa") / 1e6).alias("hardness_mpa")).drop("hardness_pa"))
+    with pl.Config(tbl_rows=-1, tbl_cols=-1, fmt_str_lengths=60, tbl_width_chars=250):
+        click.echo(f"contact wires, H on the {hardness_basis} basis:")
+        mpa = (pl.col("hardness_pa") / 1e6).round(1).alias("hardness_mpa")
+        click.echo(wires.with_columns(mpa).drop("hardness_pa").select("name", "family", "hardness_mpa", "vickers_hv", "hardness_basis", pl.exclude("name", "family", "hardness_mpa", "vickers_hv", "hardness_basis")))
         click.echo(strips)
 
 
@@ -141,7 +151,7 @@ def demo_cmd(repetitions):
     with resources.as_file(example_series_path()) as path:
         data = read_series(path)
     force, current = data["force_n"].to_numpy(), data["current_a"].to_numpy()
-    click.echo(f"example series: {len(force)} steps, mean force {force.mean():.1f} N, std {force.std():.1f} N, mean current {current.mean():.0f} A")
+    click.echo(f"example series: {len(force)} steps, mean force {force.mean():.1f} N, std {force.std():.1f} N, mean current {current.mean():.0f} A; alloy H on the default (paper-scaled) hardness basis")
     table = material_table(force, current, repetitions=repetitions, seed=1)
     with pl.Config(tbl_rows=-1, float_precision=5):
-        click.echo(table.drop("contact_loss_fraction"))
+        click.echo(table.drop("contact_loss_fraction", "rho_wire_ohm_m", "hardness_basis"))

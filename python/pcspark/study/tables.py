@@ -28,12 +28,25 @@ def _row(result) -> dict:
 
 
 def material_table(force_n, current_a, *, materials=None, repetitions: int = 20, seed: int = 0, **kwargs) -> pl.DataFrame:
-    """η for each contact-wire material (default: every built-in one), same force and current."""
+    """η for each contact-wire material (default: every built-in one), same force and current.
+
+    ``hardness_basis`` (in ``kwargs``, as for :func:`pcspark.spark_rate`) picks which hardness
+    an alloy's H is; the table says which one each row used.
+    """
     names = list(wire_materials()["name"]) if materials is None else list(materials)
     rows = []
     for name in names:
         r = spark_rate(force_n, current_a, material=name, repetitions=repetitions, seed=seed, **kwargs)
-        rows.append({"material": name, "hardness_mpa": r.parameters["hardness_pa"] / 1e6, **_row(r)})
+        p = r.parameters
+        rows.append(
+            {
+                "material": name,
+                "hardness_mpa": p["hardness_pa"] / 1e6,
+                "hardness_basis": p["hardness_basis"],
+                "rho_wire_ohm_m": p["rho_wire_ohm_m"],
+                **_row(r),
+            }
+        )
     return pl.DataFrame(rows)
 
 
