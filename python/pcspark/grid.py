@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -38,6 +39,13 @@ _CURRENT_KINDS = ("rms", "abs", "instantaneous")
 def example_config() -> str:
     """TOML text of the shipped example ``examples/crh380bl_t1_t10.toml``."""
     return _core.grid_example_toml()
+
+
+def paper_schedule_config() -> str:
+    """TOML text of ``examples/paper_t1_t10.toml``: the physical example with the acceleration and
+    braking rates inferred from the paper's Table 6 currents (docs/grid.md, "The paper's
+    schedule")."""
+    return (resources.files("pcspark") / "data" / "paper_t1_t10.toml").read_text(encoding="utf-8")
 
 
 def _config_text(config) -> str:
@@ -142,4 +150,11 @@ def run_grid(config=None) -> GridRun:
     )
 
 
-__all__ = ["GridRun", "PAPER_TABLE6_MEAN_CURRENT_A", "example_config", "run_grid", "validate_config"]
+__all__ = [
+    "GridRun",
+    "PAPER_TABLE6_MEAN_CURRENT_A",
+    "example_config",
+    "paper_schedule_config",
+    "run_grid",
+    "validate_config",
+]
