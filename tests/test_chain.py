@@ -165,12 +165,14 @@ def _write_study(path):
 
 
 def test_resumed_study_after_sigkill_equals_an_uninterrupted_one(tmp_path):
+    """The driver is SIGKILLed while the dynamics runs (the long stage, its own resumable store)
+    are half done; the resumed study equals an uninterrupted one."""
     study_file = tmp_path / "s.toml"
     _write_study(study_file)
     out = tmp_path / "killed"
     cmd = [sys.executable, "-m", "pcspark", "study", str(study_file), "--out", str(out), "--workers", "1"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    store = out / "study.jsonl"
+    store = out / "dynamics.jsonl"
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline and proc.poll() is None:
         if store.exists() and len(store.read_text().splitlines()) >= 2:
@@ -180,8 +182,9 @@ def test_resumed_study_after_sigkill_equals_an_uninterrupted_one(tmp_path):
     proc.wait()
     finished = len(store.read_text().splitlines())
     assert 2 <= finished < 6, "the kill must land mid-way"
-    resumed = run_study(study_file, out=out)
-    uninterrupted = run_study(study_file, out=tmp_path / "whole")
+    assert not (out / "study.jsonl").exists() or len((out / "study.jsonl").read_text().splitlines()) < 6
+    resumed = run_study(study_file, out=out, workers=1)
+    uninterrupted = run_study(study_file, out=tmp_path / "whole", workers=1)
     assert _without_wall(resumed).equals(_without_wall(uninterrupted))
 
 
@@ -211,6 +214,7 @@ def test_study_cli_json_and_plots(tmp_path):
         ({"base": {"catenary": "nowhere"}}, r"base\.catenary = 'nowhere'"),
         ({"base": {"wind": "W9"}}, r"base\.wind = 'W9'"),
         ({"base": {"current_kind": "peak"}}, r"base\.current_kind"),
+        ({"base": {"hardness_basis": "soft"}}, r"base\.hardness_basis = 'soft': allowed paper-scaled"),
         ({"base": {"speed_kmh": -5}}, r"base\.speed_kmh = -5"),
         ({"vary": {"speed_kmh": 300}}, r"vary\.speed_kmh: expected an array"),
         ({"bse": {}}, r"bse: unknown key of a study file"),

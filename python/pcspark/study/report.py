@@ -107,16 +107,23 @@ the state's duration (`series_fit = "cycle"`); `eta_at_paper_current`: at the pa
 
 
 def _table7(t: pl.DataFrame) -> str:
+    from ..materials import DEFAULT_HARDNESS_BASIS
+
+    trends = "; ".join(
+        f"{b}: η {_rises(t.filter(pl.col('hardness_basis') == b).sort('hardness_mpa')['eta'].to_list())} with H"
+        for b in t["hardness_basis"].unique(maintain_order=True)
+    )
     return f"""## Table 7 / Fig. 19 — contact-wire materials
 
-A = 0.001 m, I = {paper.STUDY_CURRENT_A:g} A. The hardness is the material table's (`pcspark materials`,
-sources there); the paper's Table 7 values are not in the available text, so there is no paper
-column. Eq. 9's H is the hardness of the softer member in the heated spot: hard-drawn Vickers
-values (1 000–1 600 MPa) give much higher η than the paper's 360 MPa wire.
+A = 0.001 m, I = {paper.STUDY_CURRENT_A:g} A, on each hardness basis of the material table
+(`pcspark materials --hardness-basis ...`, default `{DEFAULT_HARDNESS_BASIS}`; the basis and its sources:
+docs/model.md). Eq. 9's H is the hardness of the softer member in the heated spot; the hard-drawn
+Vickers values (1 000–1 600 MPa) give η of 0.3–0.5, which no line in service shows. The paper's
+Table 7 values are not in the available text, so there is no paper column.
 
 {markdown_table(t)}
 
-- η {_rises(t.sort('hardness_mpa')['eta'].to_list())} with hardness (a = √(F/(nπμH)), eq. 7: harder → smaller spots → hotter).
+- {trends} (a = √(F/(nπμH)), eq. 7: harder → smaller spots → hotter).
 """
 
 

@@ -19,7 +19,7 @@ import numpy as np
 import polars as pl
 
 from ..errors import SimulationError
-from ..materials import wire_materials
+from ..materials import HARDNESS_BASES, wire_materials
 from . import paper
 from .run import make_study, run_study
 from .tables import contact_resistance_grid
@@ -79,7 +79,10 @@ def _cases(quick: bool) -> list[dict]:
             {**a_table, "label": f"table6-paper {state}", "current": current},
             {**a_table, "label": f"table6-kc {state}", "current": current, "force_std_n": kc_std},
         ]
-    cases += [{**a_table, "label": f"table7 {m}", "material": m} for m in ["paper", *_alloys()]]
+    cases += [
+        {**a_table, "label": f"table7:{basis} {m}", "material": m, "hardness_basis": basis}
+        for basis in HARDNESS_BASES for m in ["paper", *_alloys()]
+    ]
     return cases
 
 
@@ -135,9 +138,9 @@ def table6(t: pl.DataFrame) -> pl.DataFrame:
 def table7(t: pl.DataFrame) -> pl.DataFrame:
     families = dict(zip(*wire_materials().select("name", "family").to_dict(as_series=False).values()))
     rows = [{
-        "material": m, "family": families[m], "hardness_mpa": r["hardness_mpa"], "eta": r["eta"],
-        "eta_ci": _ci(r), "std_n": r["std_n"], "paper_eta": None,
-    } for m, r in _by_label(t, "table7").items()]
+        "material": m, "family": families[m], "hardness_basis": basis, "hardness_mpa": r["hardness_mpa"],
+        "eta": r["eta"], "eta_ci": _ci(r), "std_n": r["std_n"], "paper_eta": None,
+    } for basis in HARDNESS_BASES for m, r in _by_label(t, f"table7:{basis}").items()]
     return pl.DataFrame(rows, schema_overrides={"paper_eta": pl.Float64})
 
 
@@ -236,14 +239,12 @@ def _figures(rep: Reproduction, out: Path) -> list[Path]:
     save(fig, "fig18_states.png")
 
     t7 = t["table7"]
-    fig, ax = plt.subplots(figsize=(8, 4))
-    ax.bar(t7["material"], t7["eta"], yerr=np.vstack([t7["eta"] - t7["eta_ci"].list.get(0), t7["eta_ci"].list.get(1) - t7["eta"]]), capsize=3)
-    ax2 = ax.twinx()
-    ax2.plot(t7["material"], t7["hardness_mpa"], "k^", label="hardness H (MPa)")
-    ax2.set_ylabel("H (MPa)")
+    fig, ax = plt.subplots(figsize=(9, 4))
+    names = t7.filter(pl.col("hardness_basis") == HARDNESS_BASES[0])["material"].to_list()
+    bars(ax, names, {f"H basis: {b}": t7.filter(pl.col("hardness_basis") == b)["eta"].to_list() for b in HARDNESS_BASES})
     ax.set_ylabel("spark rate η")
     plt.setp(ax.get_xticklabels(), rotation=30, ha="right")
-    ax.set_title("Fig. 19: η per contact-wire material")
+    ax.set_title("Fig. 19: η per contact-wire material (A = 1 mm, I = 300 A)")
     save(fig, "fig19_materials.png")
 
     f20 = t["fig20"]
