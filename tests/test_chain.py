@@ -261,3 +261,12 @@ def test_reproduce_writes_every_table_figure_and_the_report(tmp_path, monkeypatc
     for heading in ("Table 3", "Table 5", "Table 6", "Table 7", "Fig. 20"):
         assert heading in report
     assert sorted(p.name[:5] for p in tmp_path.glob("fig*.png")) == ["fig15", "fig16", "fig17", "fig18", "fig19", "fig20"]
+
+
+def test_study_on_a_dask_client_equals_the_local_one(tmp_path):
+    distributed = pytest.importorskip("dask.distributed")
+    study = {"base": BASE, "vary": {"material": ["paper", "cumg0.5"]}}
+    local = run_study(study, out=tmp_path / "local", workers=1)
+    with distributed.Client(processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None) as client:
+        remote = run_study(study, out=tmp_path / "dask", client=client)
+    assert _without_wall(remote).equals(_without_wall(local))

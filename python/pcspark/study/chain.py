@@ -62,7 +62,7 @@ def _catenary_data(catenary: str) -> dict:
     return tomllib.loads(config_text(catenary))
 
 
-def _wind_overrides(wind) -> dict:
+def _wind_overrides(wind, seed: int) -> dict:
     """``{"wind": {...}}`` for the catenary TOML (issue 7) or {} when calm."""
     if wind == "off":
         return {}
@@ -71,7 +71,7 @@ def _wind_overrides(wind) -> dict:
     if not hasattr(_wind, "wind_overrides"):
         raise ConfigError(f"wind = {wind!r}: wind on the catenary arrives with issue 7")
     condition = _wind.WindConditions(**wind) if isinstance(wind, dict) else wind
-    return _wind.wind_overrides(condition)
+    return _wind.wind_overrides(condition, seed=seed)
 
 
 def _irregularity_profile(path: str) -> list[list[float]]:
@@ -93,7 +93,7 @@ def dynamics_overrides(case: dict) -> dict:
     overrides: dict = {"irregularity": irregularity}
     if case["pantograph_offsets_m"] is not None:
         overrides["train"] = {"pantograph_offsets_m": [float(x) for x in case["pantograph_offsets_m"]]}
-    overrides.update(_wind_overrides(case["wind"]))
+    overrides.update(_wind_overrides(case["wind"], int(case["wind_seed"])))
     for table, values in (case["dynamics_overrides"] or {}).items():
         overrides[table] = {**overrides.get(table, {}), **values} if isinstance(values, dict) else values
     return overrides

@@ -51,6 +51,7 @@ CASE_KEYS: dict[str, Key] = {
     "irregularity_wavelength_m": Key(_NUMBER, None, True, "eq. 17 wavelength λ, m (default: the span length)"),
     "irregularity_profile": Key((str,), None, True, "measured height table (CSV x_m, dz_m), added to eq. 17"),
     "wind": Key((str, dict), "off", True, "'off', a Table 4 condition ('W1'..'W6') or a table of WindConditions fields"),
+    "wind_seed": Key((int,), 0, True, "seed of the turbulent wind field (issue 7)"),
     "dynamics_overrides": Key((dict,), None, True, "nested overrides of the catenary TOML (e.g. {simulation = {dt_s = 0.002}})"),
     "current": Key((int, float, str), 300.0, False, "A constant (A), 'grid:Tn', 'grid-series:Tn' or a CSV/Parquet file with time_s, current_a"),
     "current_kind": Key((str,), "rms", False, "grid-series: 'rms' (envelope) or 'instantaneous' (|50 Hz waveform|)"),
@@ -93,7 +94,7 @@ def _check_type(path: str, value, key: Key) -> None:
 
 def _check_range(path: str, name: str, value) -> None:
     positive = ("speed_kmh", "irregularity_wavelength_m", "force_std_n", "repetitions", "location_bins")
-    non_negative = ("seed", "pantograph", "min_arc_s", "hardness_pa", "rho_strip_ohm_m", "rho_wire_ohm_m", "boiling_k", "mu", "lorenz", "theta0_k")
+    non_negative = ("seed", "wind_seed", "pantograph", "min_arc_s", "hardness_pa", "rho_strip_ohm_m", "rho_wire_ohm_m", "boiling_k", "mu", "lorenz", "theta0_k")
     if name in positive and not value > 0:
         raise ConfigError(f"{path} = {value!r}: allowed (0, inf)")
     if name in non_negative and value < 0:
