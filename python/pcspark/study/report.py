@@ -101,7 +101,10 @@ the state's duration (`series_fit = "cycle"`); `eta_at_paper_current`: at the pa
 {markdown_table(t)}
 
 - Our mean currents / the paper's: {_ratio(t['mean_current_a'].to_list(), t['paper_current_a'].to_list())}. η follows the current steeply
-  (θm ∝ I, eq. 9): the states' order by η matches their order by current.
+  (θm ∝ I, eq. 9): sorted by mean current, our η {_rises(t.sort('mean_current_a')['eta'].to_list())}, the paper's
+  {_rises(t.sort('paper_current_a')['paper_eta'].to_list())}; the time-resolved η is at least the mean-current η in
+  {sum(a >= b for a, b in zip(t['eta_series'], t['eta']))} of {t.height} states: η is convex in I, so the current's peaks within a state
+  spark more than its troughs save.
 - At the paper's currents our η / the paper's: {_ratio(t['eta_at_paper_current'].to_list(), t['paper_eta'].to_list())}; with the paper's σ as well: {_ratio(t['eta_kernel'].to_list(), t['paper_eta'].to_list())}.
 """
 
