@@ -10,7 +10,18 @@ from __future__ import annotations
 
 from .store import ProgressBar, StoreWarning, Study, case_key
 from .paper import PAPER_STATE_CURRENTS_A
-from .tables import contact_resistance_grid, current_table, material_table
+from .tables import (
+    contact_resistance_grid,
+    current_table,
+    fig20_comparison,
+    fig20_summary,
+    infer_state_rates,
+    kernel_consistency,
+    material_table,
+    paper_inconsistency,
+    rescale_force,
+    threshold_force_n,
+)
 
 __all__ = [
     "Study",
@@ -20,5 +31,12 @@ __all__ = [
     "material_table",
     "current_table",
     "contact_resistance_grid",
+    "fig20_comparison",
+    "fig20_summary",
+    "infer_state_rates",
+    "rescale_force",
+    "kernel_consistency",
+    "threshold_force_n",
+    "paper_inconsistency",
     "PAPER_STATE_CURRENTS_A",
 ]
