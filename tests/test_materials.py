@@ -88,3 +88,12 @@ def test_cli_materials_shows_the_basis():
     assert rows["cumg0.5"]["hardness_basis"] == "hard-drawn" and rows["cumg0.5"]["vickers_hv"] == 150
     text = CliRunner().invoke(main, ["materials"]).output
     assert "paper-scaled basis" in text and "490.9" in text
+
+
+def test_table7_is_the_nine_alloys_of_five_families():
+    from pcspark.study import table7_materials
+
+    names = table7_materials()
+    assert len(names) == 9 and "cu-etp" not in names
+    families = wire_materials().filter(wire_materials()["name"].is_in(names))["family"].to_list()
+    assert set(families) == {"Cu-Ag", "Cu-Sn", "Cu-Cd", "Cu-Mg", "Cu-Zr", "Cu-Cr-Zr"}  # Zr: two alloys

@@ -20,6 +20,7 @@ from .tables import (
     material_table,
     paper_inconsistency,
     rescale_force,
+    table7_materials,
     threshold_force_n,
 )
 
@@ -29,6 +30,7 @@ __all__ = [
     "ProgressBar",
     "StoreWarning",
     "material_table",
+    "table7_materials",
     "current_table",
     "contact_resistance_grid",
     "fig20_comparison",

@@ -54,6 +54,14 @@ def _row(result) -> dict:
     }
 
 
+def table7_materials() -> list[str]:
+    """The nine alloys standing in for the paper's Table 7 (Cu-Ag, Cu-Sn, Cu-Cd, Cu-Mg, Cu-Zr;
+    reference notes §1.4): the built-in alloys given by a hardness, less the plain-copper
+    reference of the hardness basis."""
+    t = wire_materials()
+    return t.filter(pl.col("vickers_hv").is_not_null() & (pl.col("family") != "Cu"))["name"].to_list()
+
+
 def material_table(force_n, current_a, *, materials=None, repetitions: int = 20, seed: int = 0, **kwargs) -> pl.DataFrame:
     """η for each contact-wire material (default: every built-in one), same force and current.
 
@@ -376,6 +384,7 @@ def paper_inconsistency(*, samples: int = 20_000, phases: int = 32) -> pl.DataFr
 
 
 __all__ = [
+    "table7_materials",
     "material_table",
     "current_table",
     "contact_resistance_grid",
