@@ -12,7 +12,8 @@ from click.testing import CliRunner
 import pcspark
 from pcspark.cli import main
 from pcspark.errors import ConfigError, ParameterError
-from pcspark.grid import PAPER_TABLE6_MEAN_CURRENT_A, example_config, run_grid, validate_config
+from pcspark.grid import example_config, run_grid, validate_config
+from pcspark.study.paper import PAPER_STATE_CURRENTS_A
 
 SHORT_SCHEDULE = """
 [[driver.states]]
@@ -58,7 +59,7 @@ def test_series_and_states_tables(full_run):
         "speed_m_s", "position_m", "dc_link_v", "tractive_force_n", "state",
     ]
     assert s["time_s"].is_sorted()
-    assert full_run.states["name"].to_list() == list(PAPER_TABLE6_MEAN_CURRENT_A)
+    assert full_run.states["name"].to_list() == list(PAPER_STATE_CURRENTS_A)
     assert abs(full_run.states["duration_s"].sum() - full_run.simulated_s) < 1e-6
     assert full_run.energy_balance_rel_error < 1e-6
     assert all(np.isfinite(s[c].to_numpy()).all() for c in s.columns if c != "state")

@@ -19,20 +19,6 @@ from . import _core
 from ._arrays import series
 from .errors import ConfigError, ParameterError
 
-#: The paper's Table 6, first column: mean pantograph current per operating state, A.
-PAPER_TABLE6_MEAN_CURRENT_A = {
-    "T1": 146.75,
-    "T2": 65.49,
-    "T3": 161.48,
-    "T4": 54.78,
-    "T5": 303.21,
-    "T6": 92.12,
-    "T7": 324.09,
-    "T8": 59.18,
-    "T9": 139.68,
-    "T10": 42.79,
-}
-
 _CURRENT_KINDS = ("rms", "abs", "instantaneous")
 
 
@@ -152,7 +138,6 @@ def run_grid(config=None) -> GridRun:
 
 __all__ = [
     "GridRun",
-    "PAPER_TABLE6_MEAN_CURRENT_A",
     "example_config",
     "paper_schedule_config",
     "run_grid",

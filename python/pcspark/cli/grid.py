@@ -6,7 +6,8 @@ import json
 
 import click
 
-from ..grid import PAPER_TABLE6_MEAN_CURRENT_A, run_grid
+from ..grid import run_grid
+from ..study.paper import PAPER_STATE_CURRENTS_A
 from . import main
 
 
@@ -29,7 +30,7 @@ def grid_cmd(config, out, plot, as_json):
         return
     click.echo(f"{'state':6} {'duration s':>10} {'mean I A':>9} {'paper A':>8} {'mean P MW':>10}")
     for r in run.states.iter_rows(named=True):
-        paper = PAPER_TABLE6_MEAN_CURRENT_A.get(r["name"])
+        paper = PAPER_STATE_CURRENTS_A.get(r["name"])
         paper_txt = f"{paper:8.2f}" if paper is not None else f"{'-':>8}"
         click.echo(f"{r['name']:6} {r['duration_s']:10.1f} {r['mean_current_a']:9.2f} {paper_txt} {r['mean_power_w'] / 1e6:10.3f}")
     ratio = run.simulated_s / run.wall_s
