@@ -13,7 +13,19 @@ from __future__ import annotations
 
 from .store import ProgressBar, StoreWarning, Study, case_key
 from .paper import PAPER_STATE_CURRENTS_A
-from .tables import contact_resistance_grid, current_table, material_table
+from .tables import (
+    contact_resistance_grid,
+    current_table,
+    fig20_comparison,
+    fig20_summary,
+    infer_state_rates,
+    kernel_consistency,
+    material_table,
+    paper_inconsistency,
+    rescale_force,
+    table7_materials,
+    threshold_force_n,
+)
 from .chain import dynamics_key, run_case
 from .run import run_study
 
@@ -23,8 +35,16 @@ __all__ = [
     "ProgressBar",
     "StoreWarning",
     "material_table",
+    "table7_materials",
     "current_table",
     "contact_resistance_grid",
+    "fig20_comparison",
+    "fig20_summary",
+    "infer_state_rates",
+    "rescale_force",
+    "kernel_consistency",
+    "threshold_force_n",
+    "paper_inconsistency",
     "PAPER_STATE_CURRENTS_A",
     "dynamics_key",
     "run_case",
