@@ -36,6 +36,7 @@ from ..dynamics import config_text, simulate
 from ..errors import ConfigError
 from ..spark import spark_rate
 from .schema import CASE_KEYS, validate_case, with_defaults
+from .tables import rescale_force
 
 try:
     import tomllib
@@ -287,13 +288,6 @@ def _spark_kwargs(case: dict) -> dict:
     return kwargs
 
 
-def rescale_force(force_n: np.ndarray, std_n: float) -> np.ndarray:
-    """The force series rescaled about its mean to the standard deviation ``std_n`` (the
-    kernel-consistency column of the reproduction: the paper's σ fed to our kernel)."""
-    mean, std = force_n.mean(), force_n.std()
-    return mean + (force_n - mean) * (std_n / std if std > 0 else 1.0)
-
-
 def run_case(case: dict, cache_dir: str | Path | None = None) -> dict:
     """Run one case of the chain; returns the flat result row (see module doc)."""
     start = time.perf_counter()
@@ -361,7 +355,6 @@ __all__ = [
     "dynamics_overrides",
     "fit_lengths",
     "location_map",
-    "rescale_force",
     "run_case",
     "span_layout",
 ]

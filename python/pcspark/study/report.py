@@ -131,13 +131,19 @@ Table 7 values are not in the available text, so there is no paper column.
 
 
 def _fig20(t: pl.DataFrame) -> str:
-    f = t.filter(pl.col("current_a") == t["current_a"].min())
+    from .tables import fig20_summary
+
+    f = t.filter(pl.col("current_a") == t["current_a"].min()).select("force_n", "resistance_ohm", "resistance_low_ohm", "resistance_high_ohm", "holm_single_spot_ohm")
     return f"""## Fig. 20 / Table 8 — contact resistance
 
 The rig's parameters of Table 8 (ρ1 = {paper.TABLE_8['rho_strip_ohm_m']:g} Ω·m, ρ2 = {paper.TABLE_8['rho_wire_ohm_m']:g} Ω·m, H = {paper.TABLE_8['hardness_pa'] / 1e6:g} MPa,
 n = 11.5), 30–130 N, 12–60 A. The figure's measured values are not in the text; the paper states
-the model's error against them (mean {paper.FIGURE_20_ERROR_PCT['mean']} %, max {paper.FIGURE_20_ERROR_PCT['max']} %). What is compared here is the
-model curve itself: R ∝ F^-1/2 and independent of current, as in the paper's eq. 2/7/8.
+the model's error against them (mean {paper.FIGURE_20_ERROR_PCT['mean']} %, max {paper.FIGURE_20_ERROR_PCT['max']} %), which cannot be recomputed. What is
+compared instead (`pcspark.study.tables.fig20_summary`, docs/validation.md):
+
+{markdown_table(fig20_summary(t))}
+
+The model curve at {t['current_a'].min():g} A (R has no current term; n = 11.5 ± 2σ gives the low/high columns):
 
 {markdown_table(f)}
 """

@@ -22,13 +22,11 @@ from ..errors import SimulationError
 from ..materials import HARDNESS_BASES, wire_materials
 from . import paper
 from .run import make_study, run_study
-from .tables import contact_resistance_grid
+from .tables import fig20_comparison, table7_materials
 
 CATENARY = "en50318_2002"
 SPEED_KMH = 300.0
 TABLE_AMPLITUDE_M = 0.001  # the force of Tables 6 and 7 (paper §4.2, §4.3)
-#: The Table 7 alloy families (paper §4.3).
-ALLOY_FAMILIES = ("Cu-Ag", "Cu-Sn", "Cu-Cd", "Cu-Mg", "Cu-Zr")
 
 #: (dynamics overrides, spark repetitions) of the full and the quick reproduction. Full: the
 #: shipped converged 3-D numerics (h = 0.25 m, Δt = 0.5 ms). Quick: the vertical-plane model at
@@ -54,11 +52,6 @@ def paper_grid_config() -> str | None:
     return next((str(p) for p in candidates if p.is_file()), None)
 
 
-def _alloys() -> list[str]:
-    table = wire_materials()
-    return table.filter(pl.col("family").is_in(ALLOY_FAMILIES))["name"].to_list()
-
-
 def _cases(quick: bool) -> list[dict]:
     overrides, reps = NUMERICS[quick]
     base = {"catenary": CATENARY, "speed_kmh": SPEED_KMH, "current": paper.STUDY_CURRENT_A, "material": "paper", "repetitions": reps, "seed": 1}
@@ -81,7 +74,7 @@ def _cases(quick: bool) -> list[dict]:
         ]
     cases += [
         {**a_table, "label": f"table7:{basis} {m}", "material": m, "hardness_basis": basis}
-        for basis in HARDNESS_BASES for m in ["paper", *_alloys()]
+        for basis in HARDNESS_BASES for m in ["paper", *table7_materials()]
     ]
     return cases
 
@@ -145,12 +138,8 @@ def table7(t: pl.DataFrame) -> pl.DataFrame:
 
 
 def fig20() -> pl.DataFrame:
-    p = paper.TABLE_8
-    g = contact_resistance_grid(
-        np.linspace(*p["force_n"], 11), np.linspace(*p["current_a"], 5), hardness_pa=p["hardness_pa"],
-        rho_strip_ohm_m=p["rho_strip_ohm_m"], rho_wire_ohm_m=p["rho_wire_ohm_m"],
-    )
-    return g
+    """The model's contact resistance over the rig's ranges of Table 8 (``tables.fig20_comparison``)."""
+    return fig20_comparison()
 
 
 def _raise_failures(study: pl.DataFrame) -> None:
