@@ -270,3 +270,12 @@ def test_study_on_a_dask_client_equals_the_local_one(tmp_path):
     with distributed.Client(processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None) as client:
         remote = run_study(study, out=tmp_path / "dask", client=client)
     assert _without_wall(remote).equals(_without_wall(local))
+
+
+def test_relative_files_are_read_next_to_the_study_file(tmp_path, monkeypatch):
+    (tmp_path / "sub").mkdir()
+    pl.DataFrame({"time_s": [0.0, 1.0], "current_a": [100.0, 200.0]}).write_csv(tmp_path / "sub" / "i.csv")
+    (tmp_path / "sub" / "s.toml").write_text('[base]\ncurrent = "i.csv"\n[vary]\nmaterial = ["paper"]\n')
+    monkeypatch.chdir(tmp_path)
+    cases, _ = load_study(tmp_path / "sub" / "s.toml")
+    assert cases[0]["current"] == str((tmp_path / "sub" / "i.csv").resolve())

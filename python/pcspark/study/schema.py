@@ -241,7 +241,33 @@ def load_study(source) -> tuple[list[dict], Path]:
         raise ConfigError(f"{path}: cannot read the study file: {exc}") from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: invalid TOML: {exc}") from None
-    return study_cases(study, path.parent), path.parent
+    return study_cases(_relative_to(study, path.parent), path.parent), path.parent
+
+
+_FILE_KEYS = ("catenary", "irregularity_profile", "grid_config", "current")
+
+
+def _resolved(value, directory: Path):
+    """A relative file name that exists next to the study file, made absolute."""
+    if isinstance(value, str) and not Path(value).is_absolute() and (directory / value).is_file():
+        return str((directory / value).resolve())
+    return value
+
+
+def _relative_to(study: dict, directory: Path) -> dict:
+    """The study with relative file names of [base], [vary] and [[case]] read from ``directory``
+    (the study file's) where such a file exists."""
+    def fix(case):
+        return {k: _resolved(v, directory) if k in _FILE_KEYS else v for k, v in case.items()} if isinstance(case, dict) else case
+
+    out = dict(study)
+    if isinstance(study.get("base"), dict):
+        out["base"] = fix(study["base"])
+    if isinstance(study.get("vary"), dict):
+        out["vary"] = {k: [_resolved(x, directory) for x in v] if k in _FILE_KEYS and isinstance(v, list) else v for k, v in study["vary"].items()}
+    if isinstance(study.get("case"), list):
+        out["case"] = [fix(c) for c in study["case"]]
+    return out
 
 
 def with_defaults(case: Mapping) -> dict:
