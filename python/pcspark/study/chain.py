@@ -288,6 +288,19 @@ def _spark_kwargs(case: dict) -> dict:
     return kwargs
 
 
+def _spark_records(r, force: np.ndarray, current: np.ndarray, dt_s: float, min_arc_s: float) -> tuple[np.ndarray, list[ArcStats]]:
+    """Sparks per step summed over the repetitions, and the arcs of each repetition — exactly the
+    draws of the run (the raw core trace: ``SparkRateResult.trace`` would build a DataFrame per
+    repetition)."""
+    sparks = np.zeros(force.size)
+    arcs = []
+    for rep in range(r.repetitions):
+        flags = r._model.trace(force, current, r.seed, r.first_repetition + rep)["spark"]
+        sparks += flags
+        arcs.append(arc_stats(flags, dt_s, min_arc_s))
+    return sparks, arcs
+
+
 def run_case(case: dict, cache_dir: str | Path | None = None) -> dict:
     """Run one case of the chain; returns the flat result row (see module doc)."""
     start = time.perf_counter()
@@ -304,12 +317,7 @@ def run_case(case: dict, cache_dir: str | Path | None = None) -> dict:
     if full["force_std_n"] is not None:
         force = rescale_force(force, float(full["force_std_n"]))
     r = spark_rate(force, current, repetitions=full["repetitions"], seed=full["seed"], **_spark_kwargs(full))
-    sparks = np.zeros(force.size)
-    arcs = []
-    for rep in range(r.repetitions):
-        flags = r._model.trace(force, current, r.seed, r.first_repetition + rep)["spark"]
-        sparks += flags
-        arcs.append(arc_stats(flags, dt, float(full["min_arc_s"])))
+    sparks, arcs = _spark_records(r, force, current, dt, float(full["min_arc_s"]))
     span, _ = span_layout(full)
     loc = location_map(x, sparks, r.repetitions, float(record.info["window_m"][0]), span, int(full["location_bins"]))
     stats = record.stats[p]
