@@ -11,6 +11,7 @@ import numpy as np
 import polars as pl
 
 from . import paper
+from .schema import CASE_KEYS
 
 
 def _fmt(v) -> str:
@@ -60,7 +61,10 @@ I = {paper.STUDY_CURRENT_A:g} A, H = {paper.STUDY_HARDNESS_PA / 1e6:g} MPa ("pap
 - Our η {_rises(t['eta'].to_list())} with A (trend reported, not tuned); the paper's rises too.
 - σ: the paper's {p['paper_std_n'].min():.0f}–{p['paper_std_n'].max():.0f} N is {_ratio(p['paper_std_n'].to_list(), p['std_n'].to_list())}× our
   filtered σ and {_ratio(p['paper_std_n'].to_list(), p['std_unfiltered_n'].to_list())}× our unfiltered σ: the paper's dynamics are much rougher than an
-  EN 50318-type model (its own Table 1 gives σ = 34.9 N at 300 km/h without irregularity).
+  EN 50318-type model (its own Table 1 gives σ = {paper.TABLE_1_COMPUTED[300.0]['std_n']:.1f} N at 300 km/h without irregularity).
+- NQ (arcs ≥ {CASE_KEYS['min_arc_s'].default * 1e3:g} ms, EN 50317): {_span(t['nq_pct'].to_list())} % against the EN 50367 AC limit of 0.2 %: the model's
+  sparking, at the paper's 300 A and 360 MPa, is an order of magnitude above what a line in service
+  may show ({', '.join(sorted(set(t['nq_verdict'].to_list())))}).
 - η ours / paper: {_ratio(p['eta'].to_list(), p['paper_eta'].to_list())}; kernel at the paper's σ / paper: {_ratio(p['eta_at_paper_std'].to_list(), p['paper_eta'].to_list())}.
   The kernel column separates the spark model from the dynamics: what remains is the shape of
   the force distribution (ours is not the paper's, only its σ is matched) and the step (the

@@ -98,7 +98,7 @@ def table3(t: pl.DataFrame) -> pl.DataFrame:
         p = paper.TABLE_3.get(float(key))
         rows.append({
             "amplitude_m": float(key), "std_n": r["std_n"], "std_unfiltered_n": r["std_unfiltered_n"],
-            "eta": r["eta"], "eta_ci": _ci(r), "arcs": r["arcs"], "nq_pct": r["nq_pct"],
+            "eta": r["eta"], "eta_ci": _ci(r), "arcs": r["arcs"], "nq_pct": r["nq_pct"], "nq_verdict": r["nq_verdict"],
             "paper_std_n": p[0] if p else None, "paper_eta": p[1] if p else None,
             "eta_at_paper_std": _get(kc.get(key), "eta"),
             "loss_at_paper_std_pct": _get(kc.get(key), "kernel_contact_loss_pct"),
