@@ -14,7 +14,8 @@ SLEEP_ENV = "PCSPARK_TEST_CASE_SLEEP_S"
 
 def smooth(case: dict) -> dict:
     """A deterministic function of the case; raises for x < 0 unless the file case["fixed"] exists."""
-    time.sleep(float(os.environ.get(SLEEP_ENV, "0")))
+    if SLEEP_ENV in os.environ:  # (even time.sleep(0) yields the CPU: ~0.1 ms on a busy machine)
+        time.sleep(float(os.environ[SLEEP_ENV]))
     x = float(case["x"])
     if x < 0 and not Path(case.get("fixed", "/nonexistent")).exists():
         raise ValueError(f"x = {x} is negative")

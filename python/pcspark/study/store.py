@@ -59,6 +59,9 @@ MAX_BATCH = 512
 #: Seconds between fsyncs of the store, and the shortest interval between rewrites of the results file.
 SYNC_INTERVAL_S = 2.0
 RESULTS_INTERVAL_S = 5.0
+#: Worker-pool deaths with no task finished in between after which the study stops (workers that
+#: cannot start, e.g. a script without a ``__main__`` guard).
+MAX_DEATHS_IN_A_ROW = 4
 #: Rows parsed into one polars frame while the table is built (bounds the Python objects alive).
 _TABLE_CHUNK = 4096
 
@@ -418,6 +421,7 @@ class Study:
         suspects: deque = deque()
         inflight: dict = {}
         mean_s = None  # measured wall time per case (unknown: one case per task at first)
+        deaths_in_a_row = 0  # pool deaths with no task finished in between
         while queue or suspects or inflight:
             if suspects and not inflight:
                 suspect = suspects.popleft()
@@ -434,6 +438,13 @@ class Study:
                 except BrokenProcessPool:
                     lost = [item for b in (batch, *inflight.values()) for item in b]
                     inflight.clear()
+                    deaths_in_a_row += 1
+                    if deaths_in_a_row >= MAX_DEATHS_IN_A_ROW:
+                        raise ConfigError(
+                            f"the worker processes died {deaths_in_a_row} times in a row without finishing a case: "
+                            "a script that runs a study with workers needs `if __name__ == \"__main__\":` around "
+                            "it (worker processes are spawned and import the script), or use workers=1"
+                        ) from None
                     backend.restart()
                     if len(lost) > 1:
                         suspects.extend(lost)
@@ -442,6 +453,7 @@ class Study:
                 except Exception as exc:  # noqa: BLE001 — e.g. Dask's KilledWorker: the cases fail
                     outcomes = [("error", _message(exc), 0.0)] * len(batch)
                 else:
+                    deaths_in_a_row = 0
                     wall = sum(o[2] for o in outcomes) / len(outcomes)
                     mean_s = wall if mean_s is None else 0.7 * mean_s + 0.3 * wall
                 lines = [_record_line(case, key, o) for (case, key), o in zip(batch, outcomes)]
