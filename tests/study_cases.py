@@ -29,6 +29,17 @@ def dies_for_x_7(case: dict) -> dict:
     return smooth(case)
 
 
+def ishigami(case: dict) -> dict:
+    """Ishigami & Homma's function, a = 7, b = 0.1 (x4 does not enter it)."""
+    x1, x2, x3 = case["x1"], case["x2"], case["x3"]
+    return {"eta": math.sin(x1) + 7.0 * math.sin(x2) ** 2 + 0.1 * x3**4 * math.sin(x1)}
+
+
+def linear(case: dict) -> dict:
+    """y = 2a + 0.5b (c does not enter it)."""
+    return {"eta": 2.0 * case["a"] + 0.5 * case["b"]}
+
+
 def drive(cases_n: int, store: str, workers: int) -> None:
     """The driver of the SIGKILL test: a study of `cases_n` cases of :func:`smooth`."""
     from pcspark.study import Study

@@ -29,5 +29,6 @@ def main():
 from . import spark as _spark  # noqa: E402,F401  (registers its commands)
 from . import grid as _grid  # noqa: E402,F401  (registers its commands)
 from . import dynamics as _dynamics  # noqa: E402,F401  (registers its commands)
+from . import sensitivity as _sensitivity  # noqa: E402,F401  (registers its commands)
 
 __all__ = ["main"]
