@@ -197,3 +197,25 @@ def test_dask_gives_the_same_table(tmp_path):
     with distributed.Client(processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None) as client:
         remote = Study(CASES, spark_case, tmp_path / "dask.jsonl").run(client=client)
     assert remote.equals(local)
+
+
+def test_a_dask_worker_killed_mid_study_does_not_stop_it(tmp_path, monkeypatch, smooth_reference):
+    """A real LocalCluster of two worker processes; one is SIGKILLed after a few cases: Dask
+    recomputes its tasks, the study finishes and its table equals an uninterrupted run."""
+    distributed = pytest.importorskip("dask.distributed")
+    monkeypatch.setenv(study_cases.SLEEP_ENV, "0.04")
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join(filter(None, [str(Path(__file__).parent), os.environ.get("PYTHONPATH")])))
+    killed = []
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            pids = client.run(os.getpid)
+
+            def kill_one_worker(done, total, failed):
+                if done >= 6 and not killed:
+                    address, pid = sorted(pids.items())[0]
+                    os.kill(pid, signal.SIGKILL)
+                    killed.append(address)
+
+            table = Study(SMOOTH, study_cases.smooth, tmp_path / "s.jsonl").run(client=client, progress=kill_one_worker)
+    assert killed and table.equals(smooth_reference)
+    assert "error" not in table.columns
