@@ -219,3 +219,17 @@ def test_a_dask_worker_killed_mid_study_does_not_stop_it(tmp_path, monkeypatch, 
             table = Study(SMOOTH, study_cases.smooth, tmp_path / "s.jsonl").run(client=client, progress=kill_one_worker)
     assert killed and table.equals(smooth_reference)
     assert "error" not in table.columns
+
+
+def test_progress_bar_shows_done_failed_and_time_left():
+    import io
+
+    stream = io.StringIO()
+    bar = store_module.ProgressBar(stream=stream, min_interval_s=0.0)
+    bar(0, 10, 0)
+    bar(4, 10, 1)
+    bar(10, 10, 2)
+    lines = stream.getvalue().split("\r")[1:]
+    assert lines[0].startswith("0/10 cases, 0 failed") and "--:--:-- left" in lines[0]
+    assert lines[1].startswith("4/10 cases, 1 failed") and lines[1].endswith(" left")
+    assert lines[2].startswith("10/10 cases, 2 failed") and lines[2].endswith("00:00:00 left\n")
