@@ -7,11 +7,14 @@ import signal
 import subprocess
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
 import polars as pl
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import pcspark
 from pcspark.study import Study
@@ -233,3 +236,20 @@ def test_progress_bar_shows_done_failed_and_time_left():
     assert lines[0].startswith("0/10 cases, 0 failed") and "--:--:-- left" in lines[0]
     assert lines[1].startswith("4/10 cases, 1 failed") and lines[1].endswith(" left")
     assert lines[2].startswith("10/10 cases, 2 failed") and lines[2].endswith("00:00:00 left\n")
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(garbage=st.lists(st.one_of(st.binary(max_size=60), st.from_regex(rb'\{"key": ?"[0-9a-f]{0,16}".{0,30}', fullmatch=True)), max_size=8),
+       torn=st.binary(max_size=40))
+def test_no_damage_loses_a_well_formed_line(tmp_path_factory, garbage, torn):
+    """Any bytes between whole lines (and any torn tail) cost only themselves."""
+    path = tmp_path_factory.mktemp("fuzz") / "s.jsonl"
+    cases = SMOOTH[:4]
+    good = [json.dumps({"key": case_key(c), "case": c, "result": study_cases.smooth(c)}).encode() for c in cases]
+    lines = [g + b"\n" for g in good[:2]] + [g.replace(b"\n", b" ") + b"\n" for g in garbage] + [g + b"\n" for g in good[2:]]
+    path.write_bytes(b"".join(lines) + torn.replace(b"\n", b" "))
+    study = Study(cases, study_cases.smooth, path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StoreWarning)
+        assert set(study.finished()) == {case_key(c) for c in cases}
+        assert study.pending() == [] and study.table().height == 4
