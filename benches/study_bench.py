@@ -64,6 +64,17 @@ def scaling_wall(cases: list[dict], workers: int) -> tuple[pl.DataFrame, float]:
         return table, time.perf_counter() - start
 
 
+def plain_pool_wall(cases: list[dict], workers: int) -> float:
+    """The same cases on a bare ProcessPoolExecutor (spawned, no store): what the machine gives."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    start = time.perf_counter()
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        list(pool.map(spark_case, cases))
+    return time.perf_counter() - start
+
+
 def calibrate(case_s: float) -> int:
     """Repetitions for one case to take about ``case_s`` seconds on one thread."""
     base = 2000
@@ -125,13 +136,17 @@ def main() -> None:
         for workers in (1, 2):
             tables[workers], walls[workers] = scaling_wall(cases, workers)
         same = tables[1].equals(tables[2].with_columns(case_s=tables[1]["case_s"]))
+        start_up = start_up_s(2)
+        bare = plain_pool_wall(cases, 2)
         out["scaling"] = {
             "cases": args.scaling_cases,
             "repetitions": repetitions,
             "mean_case_s": float(tables[1]["case_s"].mean()),
-            "start_up_2_workers_s": start_up_s(2),
+            "start_up_2_workers_s": start_up,
             "cases_per_hour": {w: args.scaling_cases / walls[w] * 3600 for w in walls},
             "ratio_2_over_1": walls[1] / walls[2],
+            "ratio_2_over_1_after_start_up": walls[1] / max(walls[2] - start_up, 1e-9),
+            "ratio_bare_pool_2_over_1": walls[1] / bare,
             "same_table": same,
         }
     out["spark_only"] = spark_only(args.spark_cases, None)
@@ -146,7 +161,9 @@ def main() -> None:
               f"starting 2 worker processes takes {s['start_up_2_workers_s']:.1f} s (included below)")
         for w, rate in s["cases_per_hour"].items():
             print(f"  workers = {w}: {rate:8.0f} cases/hour")
-        print(f"  ratio 2/1 = {s['ratio_2_over_1']:.2f} (target ≥ 1.7); same table: {s['same_table']}")
+        print(f"  ratio 2/1 = {s['ratio_2_over_1']:.2f} with the start-up, {s['ratio_2_over_1_after_start_up']:.2f} after it "
+              f"(the steady rate of a long study; target ≥ 1.7); same table: {s['same_table']}")
+        print(f"  a bare 2-process pool on the same cases (no store): ratio {s['ratio_bare_pool_2_over_1']:.2f} — what the machine gave")
     p = out["spark_only"]
     print(
         f"spark-only: {p['cases']} cases in {p['wall_s']:.1f} s on {p['workers']} workers "
