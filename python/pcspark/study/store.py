@@ -351,9 +351,9 @@ class Study:
         errors = {r["key"]: r["error"] for _, r in self._records() if "error" in r}
         return {k: m for k, m in errors.items() if k not in self.finished()}
 
-    def pending(self, *, retry_failed: bool = False) -> list[dict]:
+    def pending(self, *, retry_failed: bool = False, status: dict[str, bool] | None = None) -> list[dict]:
         """Cases to run: those not in the store, and with ``retry_failed`` those that failed."""
-        status = self._status()
+        status = self._status() if status is None else status
         return [c for c, k in zip(self.cases, self._keys) if k not in status or (retry_failed and not status[k])]
 
     # ------------------------------------------------------------------ running
@@ -377,10 +377,11 @@ class Study:
         """
         if workers is not None and (not isinstance(workers, int) or isinstance(workers, bool) or workers < 1):
             raise ConfigError(f"workers = {workers!r}: expected a whole number of processes ≥ 1 (or None for one per core)")
-        todo = self.pending(retry_failed=retry_failed)
         status = self._status()
+        todo = self.pending(retry_failed=retry_failed, status=status)
         report = _progress_callback(progress)
-        counts = {"done": sum(status.values()), "failed": sum(1 for ok in status.values() if not ok)}
+        mine = [status[k] for k in self._keys if k in status]  # the store may hold other studies' cases
+        counts = {"done": sum(mine), "failed": len(mine) - sum(mine)}
         if retry_failed:
             counts["failed"] = 0  # they run again
         total = len(self.cases)
