@@ -120,12 +120,68 @@ def spark_only(n_cases: int, workers: int | None) -> dict:
     }
 
 
+#: Quick chain numerics (vertical-plane model, h = 0.5 m, Δt = 1 ms) for the Saltelli study.
+CHAIN_NUMERICS = {"simulation": {"vertical_plane": True, "dt_s": 0.001, "element_length_m": 0.5}}
+
+
+def chain_saltelli(n: int, directory: Path) -> dict:
+    """The issue's Saltelli study over five chain parameters, run locally (2 workers) and on a
+    local Dask cluster of 2 worker processes; the two tables compared (wall_s aside)."""
+    from dask.distributed import Client, LocalCluster
+
+    from pcspark.study import run_study
+    from pcspark.study.schema import CASE_KEYS
+    from pcspark.study.sensitivity import analyse, figure
+
+    spots = next((k for k in ("spots_mean", "n_spots_mean", "a_spot_mean") if k in CASE_KEYS), None)
+    parameters = {
+        "speed_kmh": {"distribution": "uniform", "low": 250.0, "high": 320.0},
+        "irregularity_amplitude_m": {"distribution": "uniform", "low": 0.0, "high": 0.0015},
+        "current": {"distribution": "uniform", "low": 100.0, "high": 400.0},
+        "hardness_pa": {"distribution": "normal", "mean": 360e6, "std": 20e6},
+        # The a-spot mean when the case schema has it; else the eq. 7 coefficient μ stands in.
+        spots or "mu": {"distribution": "uniform", "low": 9.0, "high": 14.0} if spots else {"distribution": "uniform", "low": 0.7, "high": 1.0},
+    }
+    study = {
+        "base": {"catenary": "en50318_2002", "dynamics_overrides": CHAIN_NUMERICS, "repetitions": 20, "seed": 1},
+        "sampling": {"method": "saltelli", "n": n, "seed": 7, "parameters": parameters},
+    }
+    timings, tables = {}, {}
+    for where in ("local", "dask"):
+        out = directory / where
+        out.mkdir(parents=True)
+        cwd = os.getcwd()
+        os.chdir(out)  # a study given as a mapping writes its plan to the working directory
+        try:
+            start = time.perf_counter()
+            if where == "local":
+                tables[where] = run_study(study, out=out, workers=2)
+            else:
+                with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, Client(cluster) as client:
+                    tables[where] = run_study(study, out=out, client=client)
+            timings[where] = time.perf_counter() - start
+        finally:
+            os.chdir(cwd)
+    result = analyse(directory / "local")
+    figure(result).savefig(directory / "sensitivity.png", dpi=120)
+    drop = [c for c in ("wall_s",) if c in tables["local"].columns]
+    return {
+        "cases": tables["local"].height,
+        "fifth_parameter": spots or "mu (the case schema has no a-spot mean)",
+        "wall_s": timings,
+        "same_table": tables["local"].drop(drop).equals(tables["dask"].drop(drop)),
+        "sensitivity": result,
+    }
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--scaling-cases", type=int, default=16)
     parser.add_argument("--case-s", type=float, default=0.5, help="wall time of one scaling case (s)")
     parser.add_argument("--spark-cases", type=int, default=10_000)
     parser.add_argument("--skip-scaling", action="store_true")
+    parser.add_argument("--chain", type=int, metavar="N", help="also the Saltelli study of the chain with n = N (a power of two)")
+    parser.add_argument("--chain-dir", type=Path, help="where the chain study goes (default: a temporary directory)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
     out = {"cpu_count": os.cpu_count(), "load_avg": os.getloadavg()}
@@ -150,6 +206,10 @@ def main() -> None:
             "same_table": same,
         }
     out["spark_only"] = spark_only(args.spark_cases, None)
+    if args.chain:
+        directory = args.chain_dir or Path(tempfile.mkdtemp(prefix="pcspark_chain_saltelli_"))
+        out["chain"] = chain_saltelli(args.chain, directory)
+        out["chain"]["directory"] = str(directory)
     out["load_avg_after"] = os.getloadavg()
     if args.json:
         print(json.dumps(out))
@@ -169,6 +229,12 @@ def main() -> None:
         f"spark-only: {p['cases']} cases in {p['wall_s']:.1f} s on {p['workers']} workers "
         f"({p['cases_per_s']:.0f} cases/s; {p['mean_case_s'] * 1e3:.2f} ms per case, overhead {p['overhead_per_case_ms']:.2f} ms per case)"
     )
+    if "chain" in out:
+        c = out["chain"]
+        print(f"chain Saltelli: {c['cases']} cases (fifth parameter: {c['fifth_parameter']}); local 2 workers {c['wall_s']['local']:.0f} s, "
+              f"Dask LocalCluster 2 processes {c['wall_s']['dask']:.0f} s; same table: {c['same_table']}; in {c['directory']}")
+        for p in c["sensitivity"]["parameters"]:
+            print(f"  {p['name']:26} S1 {p['s1']:7.3f} ± {p['s1_conf']:.3f}   ST {p['st']:7.3f} ± {p['st_conf']:.3f}")
 
 
 if __name__ == "__main__":
