@@ -2,9 +2,10 @@
 cluster, resumably.
 
 A study is a list of cases (JSON-serialisable dicts of parameters) and a function that turns one
-case into a flat dict of results. Every finished case is appended at once to a JSON Lines store
-(one line per case, written to the operating system before the next case is taken, fsynced every
-few seconds and at the end), so a study that is interrupted — Ctrl-C, a crash, a SIGKILLed
+case into a flat dict of results. Every finished case is appended to a JSON Lines store as soon
+as its result reaches the driver (one line per case, handed to the operating system at once —
+which keeps it through a SIGKILL of the process — and fsynced every few seconds and at the end,
+against a crash of the machine), so a study that is interrupted — Ctrl-C, a crash, a killed
 driver — loses no case it finished: run it again and only the missing cases are computed.
 A case is identified by the SHA-256 of its canonical JSON, so reordering or extending the case
 list is safe. A case whose function raises is stored with its error message and does not stop
