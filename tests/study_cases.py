@@ -14,7 +14,8 @@ SLEEP_ENV = "PCSPARK_TEST_CASE_SLEEP_S"
 
 def smooth(case: dict) -> dict:
     """A deterministic function of the case; raises for x < 0 unless the file case["fixed"] exists."""
-    time.sleep(float(os.environ.get(SLEEP_ENV, "0")))
+    if SLEEP_ENV in os.environ:  # (even time.sleep(0) yields the CPU: ~0.1 ms on a busy machine)
+        time.sleep(float(os.environ[SLEEP_ENV]))
     x = float(case["x"])
     if x < 0 and not Path(case.get("fixed", "/nonexistent")).exists():
         raise ValueError(f"x = {x} is negative")
@@ -26,6 +27,17 @@ def dies_for_x_7(case: dict) -> dict:
     if case["x"] == 7:
         os._exit(3)
     return smooth(case)
+
+
+def ishigami(case: dict) -> dict:
+    """Ishigami & Homma's function, a = 7, b = 0.1 (x4 does not enter it)."""
+    x1, x2, x3 = case["x1"], case["x2"], case["x3"]
+    return {"eta": math.sin(x1) + 7.0 * math.sin(x2) ** 2 + 0.1 * x3**4 * math.sin(x1)}
+
+
+def linear(case: dict) -> dict:
+    """y = 2a + 0.5b (c does not enter it)."""
+    return {"eta": 2.0 * case["a"] + 0.5 * case["b"]}
 
 
 def drive(cases_n: int, store: str, workers: int) -> None:

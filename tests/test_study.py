@@ -7,11 +7,14 @@ import signal
 import subprocess
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
 import polars as pl
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import pcspark
 from pcspark.study import Study
@@ -197,3 +200,56 @@ def test_dask_gives_the_same_table(tmp_path):
     with distributed.Client(processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None) as client:
         remote = Study(CASES, spark_case, tmp_path / "dask.jsonl").run(client=client)
     assert remote.equals(local)
+
+
+def test_a_dask_worker_killed_mid_study_does_not_stop_it(tmp_path, monkeypatch, smooth_reference):
+    """A real LocalCluster of two worker processes; one is SIGKILLed after a few cases: Dask
+    recomputes its tasks, the study finishes and its table equals an uninterrupted run."""
+    distributed = pytest.importorskip("dask.distributed")
+    monkeypatch.setenv(study_cases.SLEEP_ENV, "0.04")
+    monkeypatch.setenv("PYTHONPATH", os.pathsep.join(filter(None, [str(Path(__file__).parent), os.environ.get("PYTHONPATH")])))
+    killed = []
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            pids = client.run(os.getpid)
+
+            def kill_one_worker(done, total, failed):
+                if done >= 6 and not killed:
+                    address, pid = sorted(pids.items())[0]
+                    os.kill(pid, signal.SIGKILL)
+                    killed.append(address)
+
+            table = Study(SMOOTH, study_cases.smooth, tmp_path / "s.jsonl").run(client=client, progress=kill_one_worker)
+    assert killed and table.equals(smooth_reference)
+    assert "error" not in table.columns
+
+
+def test_progress_bar_shows_done_failed_and_time_left():
+    import io
+
+    stream = io.StringIO()
+    bar = store_module.ProgressBar(stream=stream, min_interval_s=0.0)
+    bar(0, 10, 0)
+    bar(4, 10, 1)
+    bar(10, 10, 2)
+    lines = stream.getvalue().split("\r")[1:]
+    assert lines[0].startswith("0/10 cases, 0 failed") and "--:--:-- left" in lines[0]
+    assert lines[1].startswith("4/10 cases, 1 failed") and lines[1].endswith(" left")
+    assert lines[2].startswith("10/10 cases, 2 failed") and lines[2].endswith("00:00:00 left\n")
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(garbage=st.lists(st.one_of(st.binary(max_size=60), st.from_regex(rb'\{"key": ?"[0-9a-f]{0,16}".{0,30}', fullmatch=True)), max_size=8),
+       torn=st.binary(max_size=40))
+def test_no_damage_loses_a_well_formed_line(tmp_path_factory, garbage, torn):
+    """Any bytes between whole lines (and any torn tail) cost only themselves."""
+    path = tmp_path_factory.mktemp("fuzz") / "s.jsonl"
+    cases = SMOOTH[:4]
+    good = [json.dumps({"key": case_key(c), "case": c, "result": study_cases.smooth(c)}).encode() for c in cases]
+    lines = [g + b"\n" for g in good[:2]] + [g.replace(b"\n", b" ") + b"\n" for g in garbage] + [g + b"\n" for g in good[2:]]
+    path.write_bytes(b"".join(lines) + torn.replace(b"\n", b" "))
+    study = Study(cases, study_cases.smooth, path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", StoreWarning)
+        assert set(study.finished()) == {case_key(c) for c in cases}
+        assert study.pending() == [] and study.table().height == 4

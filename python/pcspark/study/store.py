@@ -2,9 +2,10 @@
 cluster, resumably.
 
 A study is a list of cases (JSON-serialisable dicts of parameters) and a function that turns one
-case into a flat dict of results. Every finished case is appended at once to a JSON Lines store
-(one line per case, written to the operating system before the next case is taken, fsynced every
-few seconds and at the end), so a study that is interrupted — Ctrl-C, a crash, a SIGKILLed
+case into a flat dict of results. Every finished case is appended to a JSON Lines store as soon
+as its result reaches the driver (one line per case, handed to the operating system at once —
+which keeps it through a SIGKILL of the process — and fsynced every few seconds and at the end,
+against a crash of the machine), so a study that is interrupted — Ctrl-C, a crash, a killed
 driver — loses no case it finished: run it again and only the missing cases are computed.
 A case is identified by the SHA-256 of its canonical JSON, so reordering or extending the case
 list is safe. A case whose function raises is stored with its error message and does not stop
@@ -59,6 +60,9 @@ MAX_BATCH = 512
 #: Seconds between fsyncs of the store, and the shortest interval between rewrites of the results file.
 SYNC_INTERVAL_S = 2.0
 RESULTS_INTERVAL_S = 5.0
+#: Worker-pool deaths with no task finished in between after which the study stops (workers that
+#: cannot start, e.g. a script without a ``__main__`` guard).
+MAX_DEATHS_IN_A_ROW = 4
 #: Rows parsed into one polars frame while the table is built (bounds the Python objects alive).
 _TABLE_CHUNK = 4096
 
@@ -348,9 +352,9 @@ class Study:
         errors = {r["key"]: r["error"] for _, r in self._records() if "error" in r}
         return {k: m for k, m in errors.items() if k not in self.finished()}
 
-    def pending(self, *, retry_failed: bool = False) -> list[dict]:
+    def pending(self, *, retry_failed: bool = False, status: dict[str, bool] | None = None) -> list[dict]:
         """Cases to run: those not in the store, and with ``retry_failed`` those that failed."""
-        status = self._status()
+        status = self._status() if status is None else status
         return [c for c, k in zip(self.cases, self._keys) if k not in status or (retry_failed and not status[k])]
 
     # ------------------------------------------------------------------ running
@@ -374,10 +378,11 @@ class Study:
         """
         if workers is not None and (not isinstance(workers, int) or isinstance(workers, bool) or workers < 1):
             raise ConfigError(f"workers = {workers!r}: expected a whole number of processes ≥ 1 (or None for one per core)")
-        todo = self.pending(retry_failed=retry_failed)
         status = self._status()
+        todo = self.pending(retry_failed=retry_failed, status=status)
         report = _progress_callback(progress)
-        counts = {"done": sum(status.values()), "failed": sum(1 for ok in status.values() if not ok)}
+        mine = [status[k] for k in self._keys if k in status]  # the store may hold other studies' cases
+        counts = {"done": sum(mine), "failed": len(mine) - sum(mine)}
         if retry_failed:
             counts["failed"] = 0  # they run again
         total = len(self.cases)
@@ -418,6 +423,7 @@ class Study:
         suspects: deque = deque()
         inflight: dict = {}
         mean_s = None  # measured wall time per case (unknown: one case per task at first)
+        deaths_in_a_row = 0  # pool deaths with no task finished in between
         while queue or suspects or inflight:
             if suspects and not inflight:
                 suspect = suspects.popleft()
@@ -434,6 +440,13 @@ class Study:
                 except BrokenProcessPool:
                     lost = [item for b in (batch, *inflight.values()) for item in b]
                     inflight.clear()
+                    deaths_in_a_row += 1
+                    if deaths_in_a_row >= MAX_DEATHS_IN_A_ROW:
+                        raise ConfigError(
+                            f"the worker processes died {deaths_in_a_row} times in a row without finishing a case: "
+                            "a script that runs a study with workers needs `if __name__ == \"__main__\":` around "
+                            "it (worker processes are spawned and import the script), or use workers=1"
+                        ) from None
                     backend.restart()
                     if len(lost) > 1:
                         suspects.extend(lost)
@@ -442,6 +455,7 @@ class Study:
                 except Exception as exc:  # noqa: BLE001 — e.g. Dask's KilledWorker: the cases fail
                     outcomes = [("error", _message(exc), 0.0)] * len(batch)
                 else:
+                    deaths_in_a_row = 0
                     wall = sum(o[2] for o in outcomes) / len(outcomes)
                     mean_s = wall if mean_s is None else 0.7 * mean_s + 0.3 * wall
                 lines = [_record_line(case, key, o) for (case, key), o in zip(batch, outcomes)]
