@@ -225,14 +225,13 @@ def test_bad_study_files_name_the_key_path(study, message):
         study_cases(study)
 
 
-def test_sampling_is_a_clear_error_until_issue_10():
-    try:
-        import pcspark.study.sampling  # noqa: F401
-    except ImportError:
-        with pytest.raises(ConfigError, match="arrive with issue 10"):
-            study_cases({"sampling": {"n": 4}})
-    else:
-        pytest.skip("[sampling] is in this build")
+def test_sampling_study_runs_the_plan_and_keeps_it_in_the_output_directory(tmp_path):
+    pytest.importorskip("pcspark.study.sampling")
+    study = {"base": BASE, "sampling": {"method": "lhs", "n": 3, "seed": 2, "parameters": {"current": {"distribution": "uniform", "low": 100.0, "high": 400.0}}}}
+    table = run_study(study, out=tmp_path)
+    assert table.height == 3 and (tmp_path / "plan.json").exists()
+    assert table["current"].min() >= 100.0 and table["current"].max() <= 400.0
+    assert table["dynamics_key"].n_unique() == 1  # the current is spark-only: one dynamics run
 
 
 def test_wind_case_is_a_clear_error_until_issue_7():

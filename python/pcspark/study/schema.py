@@ -197,9 +197,10 @@ def _check_item(path: str, name: str, value, base: dict) -> None:
         raise ConfigError(str(exc).replace(f"x.{name}", path, 1)) from None
 
 
-def study_cases(study: Mapping, directory: Path | None = None) -> list[dict]:
+def study_cases(study: Mapping, plan_dir: Path | None = None) -> list[dict]:
     """The cases of a study (a parsed study file): base × vary, base ← each [[case]], or the
-    [sampling] plan."""
+    [sampling] plan (written to / read back from ``plan_dir/plan.json``, the study's output
+    directory, where `pcspark sensitivity DIR` finds it)."""
     for name in study:
         if name not in STUDY_KEYS:
             raise ConfigError(f"{name}: unknown key of a study file; known: {', '.join(STUDY_KEYS)}")
@@ -217,7 +218,7 @@ def study_cases(study: Mapping, directory: Path | None = None) -> list[dict]:
             raise ConfigError("case: expected a non-empty array of tables ([[case]])")
         return [validate_case({**base, **validate_case(c, f"case[{i}]")}, f"case[{i}]") for i, c in enumerate(cases)]
     if "sampling" in study:
-        return _sampling_cases(study["sampling"], base, directory or Path.cwd())
+        return _sampling_cases(study["sampling"], base, plan_dir or Path.cwd())
     return [base]
 
 
@@ -229,11 +230,12 @@ def _sampling_cases(sampling, base: dict, directory: Path) -> list[dict]:
     return [validate_case(c, f"sampling[{i}]") for i, c in enumerate(plan(sampling, base, directory))]
 
 
-def load_study(source) -> tuple[list[dict], Path]:
-    """Cases of a study given as a TOML path or an already parsed mapping; also the directory
-    relative file names are read from."""
+def load_study(source, plan_dir: Path | None = None) -> tuple[list[dict], Path]:
+    """Cases of a study given as a TOML path or an already parsed mapping, and the directory
+    relative file names are read from (the study file's). ``plan_dir``: where a [sampling] plan
+    is kept (the study's output directory)."""
     if isinstance(source, Mapping):
-        return study_cases(source, Path.cwd()), Path.cwd()
+        return study_cases(source, plan_dir), Path.cwd()
     path = Path(source)
     try:
         study = tomllib.loads(path.read_text(encoding="utf-8"))
@@ -241,7 +243,7 @@ def load_study(source) -> tuple[list[dict], Path]:
         raise ConfigError(f"{path}: cannot read the study file: {exc}") from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: invalid TOML: {exc}") from None
-    return study_cases(_relative_to(study, path.parent), path.parent), path.parent
+    return study_cases(_relative_to(study, path.parent), plan_dir), path.parent
 
 
 _FILE_KEYS = ("catenary", "irregularity_profile", "grid_config", "current")
