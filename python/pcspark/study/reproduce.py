@@ -272,21 +272,26 @@ def reproduce(
 
 def demo(out: Path, *, plot: Path) -> dict:
     """`pcspark demo`: the chain on one dynamics run (EN 50318:2002 at 300 km/h, A = 1 mm, quick
-    numerics) with three currents — the paper's 300 A, the mean of the shipped train's T5 state and
-    its time-resolved RMS current; returns the table and writes the location map of the last."""
+    numerics) with three currents — the paper's 300 A, the mean current of the T5 state (the
+    paper's schedule, ``paper_t1_t10.toml``, when shipped) and its time-resolved RMS current;
+    returns the table and writes the location map of the last."""
     from ..plot import location_map_figure
     from .chain import span_layout
 
     base = {"catenary": CATENARY, "speed_kmh": SPEED_KMH, "irregularity_amplitude_m": TABLE_AMPLITUDE_M, "dynamics_overrides": QUICK_NUMERICS, "repetitions": 20}
+    if paper_grid_config():
+        base["grid_config"] = paper_grid_config()
     study = {"base": base, "vary": {"current": [paper.STUDY_CURRENT_A, "grid:T5", "grid-series:T5"]}}
     t = run_study(study, out=out, workers=1)
     span, droppers = span_layout(base)
     fig = location_map_figure(t["location_eta"][-1].to_list(), span, droppers, label="— grid-series:T5")
     fig.savefig(plot, dpi=120)
     cols = ["current", "mean_current_a", "steps", "std_n", "std_unfiltered_n", "eta", "eta_ci_low", "eta_ci_high", "arcs", "nq_pct", "nq_verdict"]
+    schedule = "the paper's T1–T10 (paper_t1_t10.toml)" if paper_grid_config() else "the shipped physical T1–T10"
     note = (
-        f"one dynamics run (EN 50318:2002 model, {SPEED_KMH:.0f} km/h, A = {TABLE_AMPLITUDE_M * 1e3:g} mm, "
-        f"{t['wall_s'].sum():.1f} s for the three cases); std_n: 0–20 Hz, η uses the unfiltered force"
+        f"one dynamics run (EN 50318:2002 model, {SPEED_KMH:.0f} km/h, A = {TABLE_AMPLITUDE_M * 1e3:g} mm, quick numerics, "
+        f"{t['dynamics_wall_s'][0]:.1f} s) shared by the three cases ({t['wall_s'].sum():.1f} s, including the vehicle–grid run of "
+        f"{schedule}); std_n: 0–20 Hz, η uses the unfiltered force; NQ verdict against the EN 50367 AC limit of 0.2 %"
     )
     return {"table": t.select(cols), "note": note}
 
