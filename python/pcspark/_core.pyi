@@ -4,6 +4,7 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+LIMITS: dict[str, float]
 
 def spot_temperature(
     current_a: npt.NDArray[np.float64],
@@ -21,7 +22,8 @@ def contact_resistance(
     force_n: npt.NDArray[np.float64],
     n_spots: npt.NDArray[np.float64],
     hardness_pa: npt.NDArray[np.float64],
-    rho_sum_ohm_m: npt.NDArray[np.float64],
+    rho_strip_ohm_m: npt.NDArray[np.float64],
+    rho_wire_ohm_m: npt.NDArray[np.float64],
     mu: float,
 ) -> npt.NDArray[np.float64]: ...
 def voltage_margin(amplitude_v: float, omega_rad_s: float, detachment_s: float, n_points: int) -> dict: ...

@@ -18,7 +18,8 @@ import numpy as np
 import polars as pl
 
 from . import _core
-from .errors import ConfigError
+from ._arrays import real, series, text as _text
+from .errors import ConfigError, ParameterError, ShapeError
 
 try:
     import tomllib
@@ -66,6 +67,8 @@ STAT_KEYS = (
 
 def example_config(name: str) -> str:
     """TOML text of a shipped catenary: ``en50318_2002``, ``en50318_2018`` or ``beijing_shanghai_350``."""
+    if _text("name", name) not in example_names():
+        raise ConfigError(f"unknown example '{name}'; known: {', '.join(example_names())}")
     try:
         return resources.files("pcspark").joinpath("data", f"{name}.toml").read_text()
     except FileNotFoundError as exc:
@@ -112,14 +115,20 @@ def _deep_update(base: dict, patch: Mapping) -> dict:
 def config_text(config, overrides: Mapping | None = None) -> str:
     """TOML text from a path, a TOML string, a shipped example name or a mapping, with optional
     nested ``overrides`` (e.g. ``{"simulation": {"dt_s": 5e-4}}``)."""
+    if overrides is not None and not isinstance(overrides, Mapping):
+        raise ShapeError(f"overrides must be a mapping of TOML tables, got {type(overrides).__name__}")
     if isinstance(config, Mapping):
         data = dict(config)
+    elif not isinstance(config, (str, Path)):
+        raise ShapeError(
+            f"config must be a path, TOML text, a shipped example name or a mapping, got {type(config).__name__}"
+        )
     else:
         text = str(config)
         if "\n" not in text and text in example_names():
             text = example_config(text)
-        elif "\n" not in text and Path(text).exists():
-            text = Path(text).read_text()
+        elif isinstance(config, Path) or ("\n" not in text and "=" not in text):
+            text = read_config_file(text)
         if overrides is None:
             return text
         try:
@@ -129,6 +138,16 @@ def config_text(config, overrides: Mapping | None = None) -> str:
     if overrides:
         data = _deep_update(data, overrides)
     return to_toml(data)
+
+
+def read_config_file(path) -> str:
+    """The text of a configuration file; a missing, unreadable or non-UTF-8 file is a
+    ``ConfigError`` naming it."""
+    try:
+        return Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+        raise ConfigError(f"configuration file '{path}' cannot be read: {reason}") from None
 
 
 @dataclass
@@ -197,8 +216,10 @@ def simulate(
     import time
 
     text = config_text(config, overrides)
+    if progress is not None and not callable(progress):
+        raise ShapeError(f"progress must be callable or None, got {type(progress).__name__}")
     t0 = time.perf_counter()
-    raw = _core.dynamics_simulate(text, float(speed_kmh), progress)
+    raw = _core.dynamics_simulate(text, real("speed_kmh", speed_kmh, "km/h"), progress)
     return _result(raw, time.perf_counter() - t0)
 
 
@@ -219,12 +240,13 @@ def static_analysis(config, *, positions_m=None, force_n: float = 100.0, overrid
     (default: the first span of the evaluation window every 1 m)."""
     text = config_text(config, overrides)
     if positions_m is None:
-        data = tomllib.loads(text)
-        span = float(data["catenary"]["span_length_m"])
-        first = int(data["simulation"]["evaluation_first_span"])
+        # The core validates the file first; its canonical text has every key.
+        data = tomllib.loads(_core.dynamics_check_config(text))
+        span = data["catenary"]["span_length_m"]
+        first = data["simulation"]["evaluation_first_span"]
         positions_m = first * span + np.arange(0.0, span + 1e-9, 1.0)
-    xs = np.ascontiguousarray(positions_m, dtype=np.float64)
-    raw = _core.dynamics_static(text, xs, float(force_n))
+    xs = series("positions_m", positions_m)
+    raw = _core.dynamics_static(text, xs, real("force_n", force_n, "N"))
     profile = pl.DataFrame(
         {k: raw[k] for k in ("x_m", "contact_y_m", "contact_z_m", "messenger_z_m")}
     )
@@ -234,7 +256,7 @@ def static_analysis(config, *, positions_m=None, force_n: float = 100.0, overrid
 
 def low_pass(x, cutoff_hz: float, sample_hz: float) -> np.ndarray:
     """The EN 50318 zero-phase 4th-order Butterworth low-pass used for the statistics."""
-    return _core.dynamics_low_pass(np.ascontiguousarray(x, dtype=np.float64), float(cutoff_hz), float(sample_hz))
+    return _core.dynamics_low_pass(series("x", x), real("cutoff_hz", cutoff_hz, "Hz"), real("sample_hz", sample_hz, "Hz"))
 
 
 def check_ranges(stats: Mapping[str, float], ranges: Mapping[str, tuple[float, float]]) -> dict[str, bool]:
@@ -242,7 +264,9 @@ def check_ranges(stats: Mapping[str, float], ranges: Mapping[str, tuple[float, f
     precision the standard quotes (0.1 N, 0.1 mm, 0.01 %) before comparing."""
     out = {}
     for key, (lo, hi) in ranges.items():
-        v = stats[key]
+        if key not in stats:
+            raise ParameterError(f"stats has no '{key}' (ranges name it); stats keys: {', '.join(map(str, stats))}")
+        v = real(f"stats['{key}']", stats[key])
         out[key] = bool(math.isfinite(v) and lo <= round(v, 1 if key != "contact_loss_pct" else 2) <= hi)
     return out
 

@@ -47,7 +47,7 @@ def _config_text(config) -> str:
     if isinstance(config, Path) or (isinstance(config, str) and "\n" not in config and "=" not in config):
         try:
             return Path(config).read_text(encoding="utf-8")
-        except OSError as exc:
+        except (OSError, UnicodeDecodeError) as exc:
             raise ConfigError(f"{config}: cannot read the configuration: {exc}") from None
     if isinstance(config, str):
         return config
@@ -85,6 +85,9 @@ class GridRun:
         - ``"instantaneous"``: the signed waveform.
         """
         t = series("time_s", time_s)
+        if not np.isfinite(t).all():
+            k = int(np.flatnonzero(~np.isfinite(t))[0])
+            raise ParameterError(f"time_s[{k}] = {t[k]} is not finite: NaN or infinite samples are not allowed")
         if kind not in _CURRENT_KINDS:
             raise ParameterError(f"kind = {kind!r} is not one of {', '.join(_CURRENT_KINDS)}")
         grid_t = self.series["time_s"].to_numpy()

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import polars as pl
 
 from . import _core
+from ._arrays import text
 
 
 @dataclass(frozen=True)
@@ -36,13 +37,13 @@ class WireMaterial:
 
 def wire_material(name: str) -> WireMaterial:
     """The built-in contact-wire material ``name`` (case-insensitive)."""
-    d = _core.wire_material(name)
+    d = _core.wire_material(text("material", name))
     return WireMaterial(**d)
 
 
 def strip_resistivity(name: str) -> float:
     """Resistivity ρ1 (Ω·m) of the built-in strip material ``name``."""
-    return _core.strip_resistivity(name)
+    return _core.strip_resistivity(text("strip", name))
 
 
 def wire_materials() -> pl.DataFrame:

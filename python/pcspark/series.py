@@ -4,9 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import polars as pl
 
-from .errors import ConfigError
+from .errors import ConfigError, ShapeError
 
 FORCE_COLUMNS = ("force_n", "force", "contact_force_n", "contact_force")
 CURRENT_COLUMNS = ("current_a", "current", "current_rms_a")
@@ -36,27 +37,71 @@ def read_series(
 ) -> pl.DataFrame:
     """Read a CSV or Parquet file into a DataFrame with columns ``time_s``, ``force_n`` and
     ``current_a`` (float64). Column names are found among the usual spellings unless given."""
+    if not isinstance(path, (str, Path)):
+        raise ShapeError(f"path must be a file path, got {type(path).__name__}")
     path = Path(path)
-    if not path.exists():
-        raise ConfigError(f"input file '{path}' does not exist")
+    if not path.is_file():
+        reason = "is not a file" if path.exists() else "does not exist"
+        raise ConfigError(f"input file '{path}' {reason}")
     suffix = path.suffix.lower()
+    if suffix not in (".parquet", ".pq", ".csv", ".txt"):
+        raise ConfigError(f"input file '{path}': unknown format '{suffix}' (use .csv or .parquet)")
     try:
         if suffix in (".parquet", ".pq"):
             frame = pl.read_parquet(path)
-        elif suffix in (".csv", ".txt"):
-            frame = pl.read_csv(path, comment_prefix="#")
         else:
-            raise ConfigError(f"input file '{path}': unknown format '{suffix}' (use .csv or .parquet)")
-    except pl.exceptions.PolarsError as exc:
-        raise ConfigError(f"input file '{path}' could not be read: {exc}") from None
-    t = _pick(frame, time_column, TIME_COLUMNS, "time", path)
-    f = _pick(frame, force_column, FORCE_COLUMNS, "force", path)
-    i = _pick(frame, current_column, CURRENT_COLUMNS, "current", path)
-    return frame.select(
-        pl.col(t).cast(pl.Float64).alias("time_s"),
-        pl.col(f).cast(pl.Float64).alias("force_n"),
-        pl.col(i).cast(pl.Float64).alias("current_a"),
-    )
+            frame = pl.read_csv(path, comment_prefix="#")
+    except (pl.exceptions.PolarsError, OSError, ValueError) as exc:
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise ConfigError(f"input file '{path}' could not be read: {first}") from None
+    columns = {
+        "time_s": _pick(frame, time_column, TIME_COLUMNS, "time", path),
+        "force_n": _pick(frame, force_column, FORCE_COLUMNS, "force", path),
+        "current_a": _pick(frame, current_column, CURRENT_COLUMNS, "current", path),
+    }
+    if frame.height == 0:
+        raise ConfigError(f"input file '{path}' has no rows")
+    out = pl.DataFrame({name: _numeric(frame, column, path) for name, column in columns.items()})
+    _strictly_increasing(out["time_s"].to_numpy(), columns["time_s"], path)
+    return out
+
+
+def _numeric(frame: pl.DataFrame, column: str, path) -> np.ndarray:
+    """A numeric column as finite float64; text, booleans, nulls, NaN and inf are errors naming
+    the column and the first offending row (1-based data row, header not counted)."""
+    values = frame[column]
+    if values.dtype == pl.Boolean or not values.dtype.is_numeric():
+        bad = _first_non_numeric(values)
+        raise ConfigError(
+            f"{path}: column '{column}' must be numeric, found {values.dtype}"
+            + (f" (row {bad + 1}: {values[bad]!r})" if bad is not None else "")
+        )
+    if values.null_count():
+        row = int(np.flatnonzero(values.is_null().to_numpy())[0])
+        raise ConfigError(f"{path}: column '{column}' row {row + 1} is empty")
+    arr = values.cast(pl.Float64).to_numpy()
+    bad = np.flatnonzero(~np.isfinite(arr))
+    if bad.size:
+        raise ConfigError(f"{path}: column '{column}' row {bad[0] + 1} = {arr[bad[0]]} is not finite")
+    return arr
+
+
+def _first_non_numeric(values: pl.Series) -> int | None:
+    if values.dtype != pl.String:
+        return None
+    parsed = values.cast(pl.Float64, strict=False)
+    bad = np.flatnonzero((parsed.is_null() & values.is_not_null()).to_numpy())
+    return int(bad[0]) if bad.size else None
+
+
+def _strictly_increasing(t: np.ndarray, column: str, path) -> None:
+    steps = np.diff(t)
+    bad = np.flatnonzero(~(steps > 0))
+    if bad.size:
+        k = int(bad[0]) + 1
+        raise ConfigError(
+            f"{path}: column '{column}' must increase strictly: row {k + 1} has {t[k]} after {t[k - 1]}"
+        )
 
 
 __all__ = ["read_series"]

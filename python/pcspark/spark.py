@@ -15,8 +15,8 @@ import numpy as np
 import polars as pl
 
 from . import _core
-from ._arrays import broadcast, series
-from .errors import ParameterError
+from ._arrays import U64_MAX, broadcast, integer, limit, positive, real, series, text
+from .errors import ParameterError, ShapeError
 from .materials import WireMaterial, strip_resistivity, wire_material
 
 DEFAULT_MATERIAL = "paper"
@@ -51,7 +51,10 @@ def spot_temperature(
         rho_strip_ohm_m=rho_strip_ohm_m,
         rho_wire_ohm_m=rho_wire_ohm_m,
     )
-    out = _core.spot_temperature(*a.values(), mu, lorenz, theta0_k, model)
+    out = _core.spot_temperature(
+        *a.values(), real("mu", mu), real("lorenz", lorenz, "V^2/K^2"), real("theta0_k", theta0_k, "K"),
+        text("model", model),
+    )
     return out.reshape(shape)
 
 
@@ -63,9 +66,10 @@ def contact_resistance(
         force_n=force_n,
         n_spots=n_spots,
         hardness_pa=hardness_pa,
-        rho_sum=np.asarray(rho_strip_ohm_m, dtype=float) + np.asarray(rho_wire_ohm_m, dtype=float),
+        rho_strip_ohm_m=rho_strip_ohm_m,
+        rho_wire_ohm_m=rho_wire_ohm_m,
     )
-    out = _core.contact_resistance(a["force_n"], a["n_spots"], a["hardness_pa"], a["rho_sum"], mu)
+    out = _core.contact_resistance(*a.values(), real("mu", mu))
     return out.reshape(shape)
 
 
@@ -88,13 +92,14 @@ class VoltageMargin:
 
 def detachment_time(speed_kmh: float, contact_width_m: float = 0.025) -> float:
     """Detachment time Δt = l0 / v in s (paper §2.2)."""
-    if not (speed_kmh > 0 and math.isfinite(speed_kmh)):
-        raise ParameterError(f"speed_kmh = {speed_kmh} km/h is out of range: allowed (0, inf) km/h")
-    if not (contact_width_m > 0 and math.isfinite(contact_width_m)):
+    v = positive("speed_kmh", speed_kmh, "km/h")
+    dt = positive("contact_width_m", contact_width_m, "m") / (v / 3.6)
+    if not (math.isfinite(dt) and dt > 0):
         raise ParameterError(
-            f"contact_width_m = {contact_width_m} m is out of range: allowed (0, inf) m"
+            f"speed_kmh = {v} km/h with contact_width_m = {contact_width_m} m gives a detachment time"
+            f" of {dt} s: allowed (0, inf) s"
         )
-    return contact_width_m / (speed_kmh / 3.6)
+    return dt
 
 
 def voltage_margin(
@@ -113,10 +118,15 @@ def voltage_margin(
     nominal 27.5 kV as the sine amplitude (its Figure 8, minimum ≈ 21 V); the physical peak is
     √2 higher. ``breakdown_v`` is the spark breakdown voltage (10–20 V in the paper's ref. 27).
     """
-    dt = detachment_time(speed_kmh, contact_width_m) if detachment_s is None else detachment_s
-    if n_points < 2:
-        raise ParameterError(f"n_points = {n_points} - is out of range: allowed [2, inf) -")
-    d = _core.voltage_margin(amplitude_v, 2.0 * math.pi * frequency_hz, dt, int(n_points))
+    dt = detachment_time(speed_kmh, contact_width_m) if detachment_s is None else real("detachment_s", detachment_s, "s")
+    n = integer("n_points", n_points, 2, limit("voltage_points"))
+    omega = 2.0 * math.pi * positive("frequency_hz", frequency_hz, "Hz")
+    if not math.isfinite(omega):
+        raise ParameterError(f"frequency_hz = {frequency_hz} Hz is out of range: allowed (0, 1e300] Hz")
+    breakdown_v = real("breakdown_v", breakdown_v, "V")
+    if not (math.isfinite(breakdown_v) and breakdown_v >= 0):
+        raise ParameterError(f"breakdown_v = {breakdown_v} V is out of range: allowed [0, inf) V")
+    d = _core.voltage_margin(real("amplitude_v", amplitude_v, "V"), omega, dt, n)
     return VoltageMargin(
         t0_s=d["t0_s"],
         voltage_v=d["voltage_v"],
@@ -141,21 +151,28 @@ class SpotCounts:
 def _resolve_pair(material, strip, hardness_pa, rho_strip_ohm_m, rho_wire_ohm_m, boiling_k):
     if material is None:
         material = DEFAULT_MATERIAL
-    wire = material if isinstance(material, WireMaterial) else wire_material(str(material))
-    rho1 = strip_resistivity(strip or DEFAULT_STRIP) if rho_strip_ohm_m is None else rho_strip_ohm_m
+    wire = material if isinstance(material, WireMaterial) else wire_material(text("material", material))
+    strip = DEFAULT_STRIP if strip is None else text("strip", strip)
+    rho1 = strip_resistivity(strip) if rho_strip_ohm_m is None else rho_strip_ohm_m
+    pick = lambda given, own: own if given is None else given  # noqa: E731
     return {
-        "hardness_pa": float(wire.hardness_pa if hardness_pa is None else hardness_pa),
-        "rho_strip_ohm_m": float(rho1),
-        "rho_wire_ohm_m": float(wire.resistivity_ohm_m if rho_wire_ohm_m is None else rho_wire_ohm_m),
-        "boiling_k": float(wire.boiling_k if boiling_k is None else boiling_k),
+        "hardness_pa": real("hardness_pa", pick(hardness_pa, wire.hardness_pa), "Pa"),
+        "rho_strip_ohm_m": real("rho_strip_ohm_m", rho1, "ohm*m"),
+        "rho_wire_ohm_m": real("rho_wire_ohm_m", pick(rho_wire_ohm_m, wire.resistivity_ohm_m), "ohm*m"),
+        "boiling_k": real("boiling_k", pick(boiling_k, wire.boiling_k), "K"),
         "material": wire.name,
     }
 
 
-def _non_negative_int(name: str, value) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-        raise ParameterError(f"{name} = {value!r} - is out of range: allowed integers [0, inf) -")
-    return int(value)
+def _spot_counts(spots) -> dict:
+    if not isinstance(spots, SpotCounts):
+        raise ShapeError(f"spots must be a pcspark.SpotCounts, got {type(spots).__name__} {spots!r:.60}")
+    return {
+        "spot_mean": real("spots.mean", spots.mean),
+        "spot_std": real("spots.std", spots.std),
+        "spot_min": integer("spots.minimum", spots.minimum, 0, 2**32 - 1),
+        "spot_max": integer("spots.maximum", spots.maximum, 0, 2**32 - 1),
+    }
 
 
 @dataclass(frozen=True)
@@ -190,7 +207,7 @@ class SparkRateResult:
     def trace(self, repetition: int | None = None) -> pl.DataFrame:
         """Step-by-step record of one repetition: n(k), θm(k) (null without contact), spark and
         contact-loss flags, exactly the draws the run made."""
-        r = self.first_repetition if repetition is None else int(repetition)
+        r = self.first_repetition if repetition is None else integer("repetition", repetition)
         t = self._model.trace(self._force, self._current, self.seed, r)
         in_contact = ~t["contact_loss"]
         return pl.DataFrame(
@@ -253,26 +270,26 @@ def spark_rate(
     """
     force = series("force_n", force_n)
     current = series("current_a", current_a)
-    reps = _non_negative_int("repetitions", repetitions)
-    if reps < 1:
-        raise ParameterError(f"repetitions = {reps} - is out of range: allowed [1, inf) -")
-    seed = _non_negative_int("seed", seed)
-    first = _non_negative_int("first_repetition", first_repetition)
+    reps = integer("repetitions", repetitions, 1, limit("repetitions"))
+    seed = integer("seed", seed)
+    first = integer("first_repetition", first_repetition, 0, U64_MAX - reps)
+    if n_threads is not None:
+        n_threads = integer("n_threads", n_threads, 1, limit("threads"))
+    level = real("level", level)
+    if progress is not None and not callable(progress):
+        raise ShapeError(f"progress must be callable or None, got {type(progress).__name__}")
     pair = _resolve_pair(material, strip, hardness_pa, rho_strip_ohm_m, rho_wire_ohm_m, boiling_k)
     model = _core.SparkModel(
         hardness_pa=pair["hardness_pa"],
         rho_strip_ohm_m=pair["rho_strip_ohm_m"],
         rho_wire_ohm_m=pair["rho_wire_ohm_m"],
         boiling_k=pair["boiling_k"],
-        mu=mu,
-        lorenz=lorenz,
-        theta0_k=theta0_k,
-        spot_mean=spots.mean,
-        spot_std=spots.std,
-        spot_min=_non_negative_int("spots.minimum", spots.minimum),
-        spot_max=_non_negative_int("spots.maximum", spots.maximum),
+        mu=real("mu", mu),
+        lorenz=real("lorenz", lorenz, "V^2/K^2"),
+        theta0_k=real("theta0_k", theta0_k, "K"),
+        **_spot_counts(spots),
     )
-    step = reps if batch is None else max(1, _non_negative_int("batch", batch))
+    step = reps if batch is None else integer("batch", batch, 1)
     sparks, summary = [], None
     for start in range(first, first + reps, step):
         count = min(step, first + reps - start)

@@ -14,8 +14,8 @@ import numpy as np
 import polars as pl
 
 from . import _core
-from ._arrays import series
-from .errors import ParameterError
+from ._arrays import integer, limit, positive, real, series
+from .errors import ParameterError, ShapeError
 
 
 @dataclass(frozen=True)
@@ -35,11 +35,11 @@ class WindConditions:
 
     def _core_args(self) -> dict:
         return dict(
-            mean_speed_m_s=float(self.speed_m_s),
-            attack_angle_rad=math.radians(self.attack_angle_deg),
-            height_m=float(self.height_m),
-            roughness_m=float(self.roughness_m),
-            coherence_decay=float(self.coherence_decay),
+            mean_speed_m_s=real("conditions.speed_m_s", self.speed_m_s, "m/s"),
+            attack_angle_rad=math.radians(real("conditions.attack_angle_deg", self.attack_angle_deg, "deg")),
+            height_m=real("conditions.height_m", self.height_m, "m"),
+            roughness_m=real("conditions.roughness_m", self.roughness_m, "m"),
+            coherence_decay=real("conditions.coherence_decay", self.coherence_decay),
         )
 
 
@@ -85,21 +85,32 @@ def wind_field(
 ) -> WindField:
     """Generate the turbulent wind at ``positions_m`` (m along the track) for ``duration_s``."""
     x = series("positions_m", positions_m)
-    if not (duration_s > 0 and math.isfinite(duration_s)):
-        raise ParameterError(f"duration_s = {duration_s} s is out of range: allowed (0, inf) s")
-    if not (dt_s > 0 and math.isfinite(dt_s)):
-        raise ParameterError(f"dt_s = {dt_s} s is out of range: allowed (0, inf) s")
+    args = _conditions(conditions)._core_args()
+    duration_s = positive("duration_s", duration_s, "s")
+    dt_s = positive("dt_s", dt_s, "s")
+    samples = (duration_s / dt_s + 2) * max(1, x.size)
+    if not samples <= limit("wind_samples"):
+        raise ParameterError(
+            f"duration_s = {duration_s} s with dt_s = {dt_s} s at {x.size} positions gives {samples:.3e} samples:"
+            f" allowed at most {limit('wind_samples'):.0e} (size limit)"
+        )
     steps = int(math.ceil(duration_s / dt_s)) + 1
     d = _core.wind_field(
-        x, **conditions._core_args(), frequencies=int(frequencies), cutoff_hz=float(cutoff_hz),
-        dt_s=float(dt_s), steps=steps, seed=int(seed),
+        x, **args, frequencies=integer("frequencies", frequencies, 2, limit("wind_frequencies")),
+        cutoff_hz=real("cutoff_hz", cutoff_hz, "Hz"), dt_s=dt_s, steps=steps, seed=integer("seed", seed),
     )
     return WindField(x, np.arange(steps) * dt_s, d["u_m_s"], d["w_m_s"], conditions, d["friction_velocity_m_s"])
 
 
+def _conditions(conditions) -> WindConditions:
+    if not isinstance(conditions, WindConditions):
+        raise ShapeError(f"conditions must be a pcspark.wind.WindConditions, got {type(conditions).__name__}")
+    return conditions
+
+
 def spectra(frequency_hz, conditions: WindConditions) -> tuple[np.ndarray, np.ndarray]:
     """(S_u, S_w): Kaimal along-wind and Panofsky vertical one-sided spectra, m²/s² per Hz."""
-    a = conditions._core_args()
+    a = _conditions(conditions)._core_args()
     return _core.wind_spectra(
         series("frequency_hz", frequency_hz), mean_speed_m_s=a["mean_speed_m_s"], height_m=a["height_m"], roughness_m=a["roughness_m"]
     )
@@ -116,11 +127,18 @@ def buffeting_force(
 ) -> tuple[float, float]:
     """Quasi-steady wind force per unit length on a wire, (lateral, vertical) in N/m. Defaults: a
     circular cylinder (C_D = 1.2 at Re ≈ 1e4, C_L = 0) of a 150 mm² contact wire's diameter."""
-    a = conditions._core_args()
-    return _core.buffeting_force(
-        float(u_m_s), float(w_m_s), mean_speed_m_s=a["mean_speed_m_s"], attack_angle_rad=a["attack_angle_rad"],
-        diameter_m=diameter_m, drag_coefficient=drag_coefficient, lift_coefficient=lift_coefficient,
+    a = _conditions(conditions)._core_args()
+    force = _core.buffeting_force(
+        real("u_m_s", u_m_s, "m/s"), real("w_m_s", w_m_s, "m/s"), mean_speed_m_s=a["mean_speed_m_s"],
+        attack_angle_rad=a["attack_angle_rad"], diameter_m=real("diameter_m", diameter_m, "m"),
+        drag_coefficient=real("drag_coefficient", drag_coefficient), lift_coefficient=real("lift_coefficient", lift_coefficient),
     )
+    if not all(math.isfinite(f) for f in force):
+        raise ParameterError(
+            f"u_m_s = {u_m_s} m/s, w_m_s = {w_m_s} m/s: the buffeting force {force} N/m is not finite;"
+            " allowed gusts with a finite force"
+        )
+    return force
 
 
 __all__ = ["WindConditions", "WindField", "TABLE_4", "wind_field", "spectra", "buffeting_force"]

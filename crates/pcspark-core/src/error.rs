@@ -7,7 +7,7 @@ use std::fmt;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum Error {
     /// A scalar parameter outside its physical or numerical range.
-    #[error("{parameter} = {value} {unit} is out of range: allowed {allowed} {unit}")]
+    #[error("{parameter} = {} {unit} is out of range: allowed {allowed} {unit}", Num(*.value))]
     OutOfRange {
         /// Name of the parameter as the user wrote it (e.g. `force_n`).
         parameter: String,
@@ -20,7 +20,7 @@ pub enum Error {
     },
     /// A sample of a time series that is NaN or infinite.
     #[error(
-        "{parameter}[{index}] = {value} is not finite: NaN or infinite samples are not allowed"
+        "{parameter}[{index}] = {} is not finite: NaN or infinite samples are not allowed", Num(*.value)
     )]
     NonFinite {
         /// Name of the series.
@@ -61,7 +61,7 @@ pub enum Error {
         message: String,
     },
     /// A simulation that diverged or whose nonlinear iteration did not converge.
-    #[error("simulation stopped at t = {time_s} s: {reason}")]
+    #[error("simulation stopped at t = {} s: {reason}", Num(*.time_s))]
     Diverged {
         /// Simulated time at which the run stopped.
         time_s: f64,
@@ -86,6 +86,21 @@ impl Error {
             value,
             allowed: allowed.to_string(),
             unit: unit.to_string(),
+        }
+    }
+}
+
+/// A number as a user reads it: plain for ordinary magnitudes, exponent form for very large or
+/// very small ones (1e-300, not 300 zeros).
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let a = self.0.abs();
+        if a.is_finite() && a != 0.0 && !(1e-5..1e16).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
         }
     }
 }

@@ -9,7 +9,8 @@
 //!   and the spark-rate kernel (paper sections 2 and 4, eq. 1–10, 15–16, Figure 13);
 //! - [`grid`]: the vehicle–grid model (AT network, CRH380BL-type EMU, T1–T10 run; section 3.2);
 //! - [`materials`]: contact-wire alloys and pantograph strips with their sources;
-//! - [`stats`], [`random`], [`check`]: shared numerical helpers.
+//! - [`stats`], [`random`], [`check`], [`limits`]: shared numerical helpers and size limits;
+//! - [`toml_file`]: configuration files with the key path in every error.
 //!
 //! SI units everywhere; every public function validates its input and returns [`Error`] rather
 //! than panicking.
@@ -19,10 +20,12 @@ pub mod check;
 pub mod dynamics;
 pub mod error;
 pub mod grid;
+pub mod limits;
 pub mod materials;
 pub mod random;
 pub mod spark;
 pub mod stats;
+pub mod toml_file;
 pub mod wind;
 
 pub use error::{Error, Result};

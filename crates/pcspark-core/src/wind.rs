@@ -20,6 +20,7 @@
 
 use crate::check;
 use crate::error::{Error, Result};
+use crate::limits;
 use crate::random::Stream;
 use std::f64::consts::{PI, TAU};
 
@@ -227,7 +228,30 @@ fn validate_sampling(sampling: &WindSampling, positions_m: &[f64]) -> Result<()>
             "-",
         ));
     }
-    check::finite_series("positions_m", positions_m)
+    check::finite_series("positions_m", positions_m)?;
+    validate_size(sampling, positions_m.len())
+}
+
+/// Frequencies, positions and positions × steps within the limits of [`crate::limits`].
+fn validate_size(sampling: &WindSampling, positions: usize) -> Result<()> {
+    let f = sampling.frequencies as u64;
+    limits::count("frequencies", f, 2, limits::MAX_WIND_FREQUENCIES)?;
+    limits::count(
+        "len(positions_m)",
+        positions as u64,
+        1,
+        limits::MAX_WIND_POSITIONS,
+    )?;
+    let samples = positions as f64 * sampling.steps as f64;
+    let steps = sampling.steps as f64;
+    limits::size(
+        "steps",
+        steps,
+        "-",
+        "positions x steps",
+        samples,
+        limits::MAX_WIND_SAMPLES,
+    )
 }
 
 /// Lower Cholesky factor (row-major M×M) of the coherence matrix at one frequency.

@@ -68,16 +68,17 @@ fn contact_resistance<'py>(
     force_n: PyReadonlyArray1<'py, f64>,
     n_spots: PyReadonlyArray1<'py, f64>,
     hardness_pa: PyReadonlyArray1<'py, f64>,
-    rho_sum_ohm_m: PyReadonlyArray1<'py, f64>,
+    rho_strip_ohm_m: PyReadonlyArray1<'py, f64>,
+    rho_wire_ohm_m: PyReadonlyArray1<'py, f64>,
     mu: f64,
 ) -> PyPcResult<Bound<'py, PyArray1<f64>>> {
-    let (f, n, h, r) = (
+    let (f, n, h) = (
         force_n.as_slice()?,
         n_spots.as_slice()?,
         hardness_pa.as_slice()?,
-        rho_sum_ohm_m.as_slice()?,
     );
-    let out = py.detach(|| aspot::contact_resistances_ohm(f, n, h, r, mu))?;
+    let (r1, r2) = (rho_strip_ohm_m.as_slice()?, rho_wire_ohm_m.as_slice()?);
+    let out = py.detach(|| aspot::contact_resistances_ohm(f, n, h, r1, r2, mu))?;
     Ok(out.into_pyarray(py))
 }
 
@@ -88,7 +89,7 @@ fn voltage_margin<'py>(
     amplitude_v: f64,
     omega_rad_s: f64,
     detachment_s: f64,
-    n_points: usize,
+    n_points: u64,
 ) -> PyPcResult<Bound<'py, PyDict>> {
     let c = VoltageCriterion {
         amplitude_v,
@@ -96,7 +97,7 @@ fn voltage_margin<'py>(
         detachment_s,
     };
     c.validate()?;
-    let (t, u) = c.cycle(n_points);
+    let (t, u) = c.cycle(n_points)?;
     let (t_min, u_min) = c.minimum();
     let d = PyDict::new(py);
     let set = |k: &str, v: Bound<'py, PyAny>| d.set_item(k, v);

@@ -55,7 +55,7 @@ def _print_stats(stats: dict, label: str) -> None:
 @click.option("--quiet", is_flag=True, help="No progress display.")
 def simulate_cmd(config, speed_kmh, out, plot_dir, as_json, quiet):
     """Run the pantograph(s) of CONFIG (TOML) along its catenary at --speed-kmh."""
-    text = Path(config).read_text()
+    text = _dyn.read_config_file(config)
     result = _dyn.simulate(text, speed_kmh, progress=None if quiet else _progress(Path(config).stem))
     if out:
         result.contact.write_parquet(out)
@@ -81,7 +81,7 @@ def simulate_cmd(config, speed_kmh, out, plot_dir, as_json, quiet):
 @click.option("--plot", "plot_dir", type=click.Path(file_okay=False), help="Write figures into this directory.")
 def static_cmd(config, force_n, plot_dir):
     """Shape-finding (dropper lengths) and static elasticity along the first evaluated span."""
-    text = Path(config).read_text()
+    text = _dyn.read_config_file(config)
     st = _dyn.static_analysis(text, force_n=force_n)
     d = st.droppers
     first = int(d["span"].max() // 2)

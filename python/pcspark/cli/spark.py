@@ -9,6 +9,7 @@ import click
 import polars as pl
 
 from .. import materials as _materials
+from .._arrays import integer, limit
 from ..series import read_series
 from ..spark import spark_rate, voltage_margin
 from ..study import material_table
@@ -58,6 +59,7 @@ def voltage_margin_cmd(speed_kmh, contact_width_m, amplitude_v, frequency_hz, br
 
 
 def _run_with_progress(force, current, repetitions, **kw):
+    repetitions = integer("repetitions", repetitions, 1, limit("repetitions"))
     batch = max(1, repetitions // 50) if repetitions >= 50 else repetitions
     with click.progressbar(length=repetitions, label="repetitions", file=click.get_text_stream("stderr")) as bar:
         done = [0]

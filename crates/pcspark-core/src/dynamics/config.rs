@@ -6,6 +6,7 @@
 
 use crate::check;
 use crate::error::{Error, Result};
+use crate::limits;
 use serde::{Deserialize, Serialize};
 
 /// A complete run description: catenary, pantograph(s), contact, train and numerics.
@@ -237,7 +238,7 @@ pub struct IrregularityConfig {
 impl Config {
     /// Parse and validate a TOML document.
     pub fn from_toml(text: &str) -> Result<Config> {
-        let cfg: Config = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
+        let cfg: Config = crate::toml_file::from_toml(text)?;
         cfg.validate()?;
         Ok(cfg)
     }
@@ -292,6 +293,7 @@ impl Config {
             shortest.max(1e-3),
             "m",
         )?;
+        self.validate_mesh_size()?;
         let spans = self.catenary.spans;
         if s.evaluation_spans == 0 || s.evaluation_first_span + s.evaluation_spans > spans - 1 {
             return Err(config_error(
@@ -333,6 +335,28 @@ impl Config {
             "-",
         )?;
         self.validate_travel()
+    }
+
+    /// Elements of one wire at most [`limits::MAX_WIRE_ELEMENTS`], checked before the mesh is
+    /// built: the spans alone (one element per dropper interval) or the element length.
+    fn validate_mesh_size(&self) -> Result<()> {
+        let c = &self.catenary;
+        let spans = c.spans as f64;
+        let intervals = (c.droppers.positions_m.len() + 1) as f64;
+        let per_span = intervals + c.span_length_m / self.simulation.element_length_m;
+        let max = limits::MAX_WIRE_ELEMENTS;
+        if spans * intervals > max {
+            let n = spans * intervals;
+            return limits::size("catenary.spans", spans, "-", "wire elements", n, max);
+        }
+        limits::size(
+            "simulation.element_length_m",
+            self.simulation.element_length_m,
+            "m",
+            "wire elements",
+            spans * per_span,
+            max,
+        )
     }
 
     fn validate_travel(&self) -> Result<()> {
@@ -378,7 +402,14 @@ impl CatenaryConfig {
                 "-",
             ));
         }
-        check::positive("catenary.span_length_m", self.span_length_m, "m")?;
+        // Spans of real lines are 30–80 m; 1 km leaves room for any study and bounds the mesh.
+        check::within(
+            "catenary.span_length_m",
+            self.span_length_m,
+            1.0,
+            1000.0,
+            "m",
+        )?;
         check::positive("catenary.encumbrance_m", self.encumbrance_m, "m")?;
         check::within(
             "catenary.presag_m",
@@ -571,38 +602,5 @@ fn config_error(path: &str, message: &str) -> Error {
     Error::Config {
         path: path.to_string(),
         message: message.to_string(),
-    }
-}
-
-/// A TOML error with the dotted path of the offending key: the enclosing `[table]` header plus
-/// the key the parser points at.
-fn toml_error(text: &str, e: &toml::de::Error) -> Error {
-    let message = e.message().to_string();
-    let path = match e.span() {
-        Some(span) => key_path(text, span.start, span.end),
-        None => String::new(),
-    };
-    Error::Config { path, message }
-}
-
-fn key_path(text: &str, start: usize, end: usize) -> String {
-    let before = &text[..start.min(text.len())];
-    let table = before
-        .lines()
-        .rev()
-        .map(str::trim)
-        .find(|l| l.starts_with('['))
-        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
-    let key = text
-        .get(start..end)
-        .unwrap_or("")
-        .trim()
-        .trim_matches('"')
-        .to_string();
-    let key = key.split('=').next().unwrap_or("").trim().to_string();
-    match table {
-        Some(t) if !key.is_empty() && !key.contains('\n') => format!("{t}.{key}"),
-        Some(t) => t,
-        None => key,
     }
 }

@@ -12,6 +12,7 @@ use super::sparse::{Cholesky, SymMatrix};
 use super::statics::{self, add_fixed_diagonal};
 use crate::check;
 use crate::error::{Error, Result};
+use crate::limits;
 
 /// Steps per period of the head on the penalty spring, √(k_s/m_head)/2π, at least.
 const STEPS_PER_CONTACT_PERIOD: f64 = 20.0;
@@ -232,14 +233,35 @@ fn pressed_start(
     Ok((u, heads))
 }
 
-/// The train must run below the contact wire's wave speed √(T/ρ).
+/// The train must run below the contact wire's wave speed √(T/ρ), and fast enough that the run
+/// takes at most [`limits::MAX_DYNAMICS_STEPS`] time steps.
 fn check_speed(config: &Config, speed_m_s: f64) -> Result<()> {
     let c = config.catenary.contact_wave_speed_m_s();
-    if !(speed_m_s > 0.0 && speed_m_s < c) {
+    let (start, end) = config.travel_m();
+    let last_offset = *config.train.pantograph_offsets_m.last().unwrap_or(&0.0);
+    let distance_m = end - (start - last_offset);
+    let dt_s = config.simulation.dt_s;
+    let v_min = distance_m / (limits::MAX_DYNAMICS_STEPS * dt_s);
+    if v_min >= c {
+        return limits::size(
+            "simulation.dt_s",
+            dt_s,
+            "s",
+            "time steps",
+            distance_m / (c * dt_s),
+            limits::MAX_DYNAMICS_STEPS,
+        );
+    }
+    if !(speed_m_s >= v_min && speed_m_s < c) {
         return Err(Error::out_of_range(
             "speed_kmh",
             speed_m_s * 3.6,
-            format!("(0, {:.1}) (below the contact-wire wave speed)", c * 3.6),
+            format!(
+                "[{:.4}, {:.1}) (below the contact-wire wave speed, and at most {:e} time steps of simulation.dt_s)",
+                v_min * 3.6,
+                c * 3.6,
+                limits::MAX_DYNAMICS_STEPS
+            ),
             "km/h",
         ));
     }

@@ -5,7 +5,9 @@
 use super::catenary::Catenary;
 use super::sparse::{Cholesky, SymMatrix};
 use super::structure::Structure;
+use crate::check;
 use crate::error::{Error, Result};
+use crate::limits;
 
 /// Solve f_int(u) = load + `extra_n` for the displacements u from the reference configuration.
 pub fn solve(s: &Structure, extra_n: &[f64], tolerance_n: f64) -> Result<Vec<f64>> {
@@ -60,8 +62,18 @@ pub fn add_fixed_diagonal(fixed: &[bool], t: &mut Vec<(usize, usize, f64)>) {
 
 /// Static elasticity along the contact wire: uplift (m) per upward force `force_n` applied at
 /// each position of `x_m`, from the full nonlinear static solve (droppers may slacken).
+/// `force_n` within (0, 1000] N (a pantograph's uplift), at most
+/// [`limits::MAX_ELASTICITY_POSITIONS`] positions, each on the line.
 pub fn elasticity_m_n(c: &Catenary, x_m: &[f64], force_n: f64) -> Result<Vec<f64>> {
     let s = &c.structure;
+    check::within("force_n", force_n, f64::MIN_POSITIVE, 1000.0, "N")?;
+    let max = limits::MAX_ELASTICITY_POSITIONS;
+    limits::count("len(positions_m)", x_m.len() as u64, 0, max)?;
+    let first = s.coords[c.contact_nodes[0]][0];
+    let last = s.coords[c.contact_nodes[c.contact_nodes.len() - 1]][0];
+    for (i, &x) in x_m.iter().enumerate() {
+        check::within(&format!("positions_m[{i}]"), x, first, last, "m")?;
+    }
     let zero = vec![0.0; s.dofs()];
     x_m.iter()
         .map(|&x| {

@@ -8,6 +8,7 @@ use super::rectifier::{RectifierConfig, TransformerConfig};
 use super::vehicle::VehicleConfig;
 use crate::check;
 use crate::error::{Error, Result};
+use crate::limits;
 use serde::{Deserialize, Serialize};
 
 /// Integration and output settings.
@@ -61,6 +62,27 @@ impl SimulationConfig {
     }
 }
 
+impl GridConfig {
+    /// The run's RK4 steps and recorded samples, bounded by `max_duration_s`, within
+    /// [`limits::MAX_GRID_STEPS`] and [`limits::MAX_GRID_SAMPLES`] before anything starts.
+    fn validate_size(&self) -> Result<()> {
+        let sim = &self.simulation;
+        let cycles = sim.max_duration_s * self.network.frequency_hz;
+        let (name, value) = ("simulation.max_duration_s", sim.max_duration_s);
+        let steps = cycles * sim.steps_per_cycle as f64;
+        limits::size(name, value, "s", "RK4 steps", steps, limits::MAX_GRID_STEPS)?;
+        let samples = cycles * sim.samples_per_cycle as f64;
+        limits::size(
+            name,
+            value,
+            "s",
+            "recorded samples",
+            samples,
+            limits::MAX_GRID_SAMPLES,
+        )
+    }
+}
+
 /// Everything a vehicle–grid run needs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -84,13 +106,7 @@ pub struct GridConfig {
 impl GridConfig {
     /// Parses TOML text; syntax errors and unknown keys become [`Error::Config`] with the path.
     pub fn from_toml(text: &str) -> Result<Self> {
-        let cfg: GridConfig = toml::from_str(text).map_err(|e| Error::Config {
-            path: e
-                .span()
-                .map(|s| key_path(text, s.start))
-                .unwrap_or_default(),
-            message: e.message().to_string(),
-        })?;
+        let cfg: GridConfig = crate::toml_file::from_toml(text)?;
         cfg.validate()?;
         Ok(cfg)
     }
@@ -99,51 +115,11 @@ impl GridConfig {
     pub fn validate(&self) -> Result<()> {
         self.simulation.validate()?;
         self.network.validate()?;
+        self.validate_size()?;
         self.vehicle.validate()?;
         self.transformer.validate()?;
         self.rectifier.validate()?;
         self.motor.validate()?;
         self.driver.validate(&self.vehicle)
-    }
-}
-
-/// Dotted path of the key at byte `offset` of a TOML document: the enclosing `[table]` or
-/// `[[array]]` header (with the array index) and the key itself.
-fn key_path(text: &str, offset: usize) -> String {
-    let offset = (0..=offset.min(text.len()))
-        .rev()
-        .find(|&i| text.is_char_boundary(i))
-        .unwrap_or(0);
-    let before = &text[..offset];
-    let mut table = String::new();
-    let mut arrays: Vec<(String, usize)> = Vec::new();
-    for line in before.lines().map(str::trim) {
-        if let Some(name) = line.strip_prefix("[[").and_then(|l| l.split("]]").next()) {
-            let name = name.trim().to_string();
-            let index = arrays
-                .iter()
-                .find(|(n, _)| *n == name)
-                .map_or(0, |(_, i)| i + 1);
-            arrays.retain(|(n, _)| *n != name);
-            arrays.push((name.clone(), index));
-            table = format!("{name}[{index}]");
-        } else if let Some(name) = line.strip_prefix('[').and_then(|l| l.split(']').next()) {
-            table = name.trim().to_string();
-        }
-    }
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    let line = text[line_start..].lines().next().unwrap_or("");
-    let key = match line.split_once('=') {
-        // The error points at a value: the key is left of the `=` on its line.
-        Some((k, _)) if offset > line_start + k.len() => k.trim().to_string(),
-        _ => text[offset..]
-            .chars()
-            .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == '-')
-            .collect(),
-    };
-    match (table.is_empty(), key.is_empty()) {
-        (true, _) => key,
-        (false, true) => table,
-        (false, false) => format!("{table}.{key}"),
     }
 }

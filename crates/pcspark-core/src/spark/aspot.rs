@@ -41,32 +41,54 @@ pub fn contact_resistance_ohm(
 }
 
 /// [`contact_resistance_ohm`] element-wise over equal-length series, validating every element
-/// (the error names the first offending one).
+/// (the error names the first offending one); a result beyond the range of f64 (e.g. n = 1e300)
+/// is an error naming the input.
 pub fn contact_resistances_ohm(
     force_n: &[f64],
     n_spots: &[f64],
     hardness_pa: &[f64],
-    rho_sum_ohm_m: &[f64],
+    rho_strip_ohm_m: &[f64],
+    rho_wire_ohm_m: &[f64],
     mu: f64,
 ) -> Result<Vec<f64>> {
     check::within("mu", mu, f64::MIN_POSITIVE, 1.0, "-")?;
     let n = force_n.len();
     check::same_length("force_n", n, "n_spots", n_spots.len())?;
     check::same_length("force_n", n, "hardness_pa", hardness_pa.len())?;
-    check::same_length("force_n", n, "rho_sum_ohm_m", rho_sum_ohm_m.len())?;
+    check::same_length("force_n", n, "rho_strip_ohm_m", rho_strip_ohm_m.len())?;
+    check::same_length("force_n", n, "rho_wire_ohm_m", rho_wire_ohm_m.len())?;
     (0..n)
         .map(|k| {
-            let f = check::positive(&format!("force_n[{k}]"), force_n[k], "N")?;
-            let m = check::within(
-                &format!("n_spots[{k}]"),
-                n_spots[k],
-                1.0,
-                f64::INFINITY,
-                "-",
-            )?;
-            let h = check::positive(&format!("hardness_pa[{k}]"), hardness_pa[k], "Pa")?;
-            let r = check::positive(&format!("rho_sum_ohm_m[{k}]"), rho_sum_ohm_m[k], "ohm*m")?;
-            Ok(contact_resistance_ohm(f, m, h, mu, r))
+            let name = |n: &str| format!("{n}[{k}]");
+            let f = check::positive(&name("force_n"), force_n[k], "N")?;
+            let m = check::within(&name("n_spots"), n_spots[k], 1.0, f64::INFINITY, "-")?;
+            let h = check::positive(&name("hardness_pa"), hardness_pa[k], "Pa")?;
+            let r1 = check::positive(&name("rho_strip_ohm_m"), rho_strip_ohm_m[k], "ohm*m")?;
+            let r2 = check::positive(&name("rho_wire_ohm_m"), rho_wire_ohm_m[k], "ohm*m")?;
+            let r = contact_resistance_ohm(f, m, h, mu, r1 + r2);
+            if r.is_finite() {
+                return Ok(r);
+            }
+            let names = [
+                "force_n",
+                "n_spots",
+                "hardness_pa",
+                "rho_strip_ohm_m",
+                "rho_wire_ohm_m",
+            ]
+            .map(name);
+            check::finite_result(
+                &name("contact_resistance_ohm"),
+                r,
+                &[
+                    (&names[0], f, "N", 100.0),
+                    (&names[1], m, "-", 11.5),
+                    (&names[2], h, "Pa", 3.6e8),
+                    (&names[3], r1, "ohm*m", 7e-6),
+                    (&names[4], r2, "ohm*m", 2.4e-8),
+                    ("mu", mu, "-", 0.85),
+                ],
+            )
         })
         .collect()
 }

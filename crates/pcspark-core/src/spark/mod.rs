@@ -48,8 +48,10 @@ impl SparkConstants {
     /// Check every constant.
     pub fn validate(&self) -> Result<()> {
         check::within("mu", self.mu, f64::MIN_POSITIVE, 1.0, "-")?;
-        check::positive("lorenz", self.lorenz, "V^2/K^2")?;
-        check::positive("theta0_k", self.theta0_k, "K")?;
+        // Lorenz numbers of metals lie within 1e-8–1e-7 V²/K²; a decade of margin each side.
+        check::within("lorenz", self.lorenz, 1e-9, 1e-6, "V^2/K^2")?;
+        // A bulk temperature, K: above absolute zero, below any contact material's boiling point.
+        check::within("theta0_k", self.theta0_k, 1.0, 1e4, "K")?;
         Ok(())
     }
 }
@@ -102,7 +104,7 @@ impl ContactPair {
             return Err(Error::out_of_range(
                 "boiling_k",
                 self.boiling_k,
-                format!("({}, inf)", constants.theta0_k),
+                format!("({}, inf) (above theta0_k)", constants.theta0_k),
                 "K",
             ));
         }

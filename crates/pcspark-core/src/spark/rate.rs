@@ -16,6 +16,7 @@ use super::temperature::{critical_count_scale, spot_temperature_k};
 use super::{ContactPair, SparkConstants};
 use crate::check;
 use crate::error::{Error, Result};
+use crate::limits;
 use crate::random::{Stream, TWO_POW_53};
 use crate::stats;
 use rayon::prelude::*;
@@ -130,6 +131,7 @@ impl SparkModel {
         n_threads: Option<usize>,
     ) -> Result<SparkRun> {
         check_series(force_n, current_a)?;
+        check_repetitions(reps)?;
         let draws = self.draws(force_n, current_a);
         let sparks = in_pool(n_threads, || draws.count_sparks(reps))?;
         let k = force_n.len() as f64;
@@ -209,7 +211,13 @@ impl SparkModel {
             }
             let n = self.spots.quantile(u53 as f64 / TWO_POW_53);
             t.spots[k] = n;
-            t.temperature_k[k] = spot_temperature_k(i, f, n as f64, &self.pair, &self.constants);
+            let theta = spot_temperature_k(i, f, n as f64, &self.pair, &self.constants);
+            if !theta.is_finite() {
+                let (fk, ik) = (format!("force_n[{k}]"), format!("current_a[{k}]"));
+                let inputs = [(fk.as_str(), f, "N", 100.0), (ik.as_str(), i, "A", 100.0)];
+                check::finite_result("temperature_k", theta, &inputs)?;
+            }
+            t.temperature_k[k] = theta;
         }
         Ok(t)
     }
@@ -324,9 +332,8 @@ impl Draws {
 fn in_pool<T: Send>(n_threads: Option<usize>, work: impl FnOnce() -> T + Send) -> Result<T> {
     match n_threads {
         None => Ok(work()),
-        Some(0) => Err(Error::out_of_range("n_threads", 0.0, "[1, inf)", "-")),
         Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
+            .num_threads(limits::count("n_threads", n as u64, 1, limits::MAX_THREADS)? as usize)
             .build()
             .map(|pool| pool.install(work))
             .map_err(|e| Error::Config {
@@ -334,6 +341,14 @@ fn in_pool<T: Send>(n_threads: Option<usize>, work: impl FnOnce() -> T + Send) -
                 message: e.to_string(),
             }),
     }
+}
+
+/// At most [`limits::MAX_REPETITIONS`], and the stream index `first + count` must not wrap.
+fn check_repetitions(reps: Repetitions) -> Result<()> {
+    limits::count("repetitions", reps.count, 1, limits::MAX_REPETITIONS)?;
+    let last = u64::MAX - reps.count;
+    limits::count("first_repetition", reps.first, 0, last)?;
+    Ok(())
 }
 
 fn check_series(force_n: &[f64], current_a: &[f64]) -> Result<()> {

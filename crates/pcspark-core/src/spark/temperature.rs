@@ -165,16 +165,50 @@ pub fn spot_temperatures_k(
                 series.n_spots[k],
                 series.pair(k),
             );
-            match model {
-                TemperatureModel::WiedemannFranz => {
-                    Ok(spot_temperature_k(i, f, m, &pair, constants))
-                }
+            let theta = match model {
+                TemperatureModel::WiedemannFranz => spot_temperature_k(i, f, m, &pair, constants),
                 TemperatureModel::Kohlrausch(table) => {
-                    table.spot_temperature_k(i, f, m, &pair, constants)
+                    table.spot_temperature_k(i, f, m, &pair, constants)?
                 }
-            }
+            };
+            finite_temperature(k, theta, series, constants)
         })
         .collect()
+}
+
+/// θm beyond the range of f64 (e.g. F = 1e-300 N or I = 1e300 A) is an error naming the input.
+fn finite_temperature(
+    k: usize,
+    theta_k: f64,
+    s: &SpotSeries<'_>,
+    c: &SparkConstants,
+) -> Result<f64> {
+    if theta_k.is_finite() {
+        return Ok(theta_k);
+    }
+    let names = [
+        "current_a",
+        "force_n",
+        "n_spots",
+        "hardness_pa",
+        "rho_strip_ohm_m",
+        "rho_wire_ohm_m",
+    ]
+    .map(|n| format!("{n}[{k}]"));
+    check::finite_result(
+        &format!("spot_temperature_k[{k}]"),
+        theta_k,
+        &[
+            (&names[0], s.current_a[k], "A", 100.0),
+            (&names[1], s.force_n[k], "N", 100.0),
+            (&names[2], s.n_spots[k], "-", 11.5),
+            (&names[3], s.hardness_pa[k], "Pa", 3.6e8),
+            (&names[4], s.rho_strip_ohm_m[k], "ohm*m", 7e-6),
+            (&names[5], s.rho_wire_ohm_m[k], "ohm*m", 2.4e-8),
+            ("lorenz", c.lorenz, "V^2/K^2", 2.5e-8),
+            ("mu", c.mu, "-", 0.85),
+        ],
+    )
 }
 
 #[cfg(test)]

@@ -12,6 +12,7 @@
 
 use crate::check;
 use crate::error::Result;
+use crate::limits;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// The supply and the detachment that eq. 10 looks at.
@@ -81,7 +82,13 @@ impl VoltageCriterion {
     }
 
     /// ΔU_m over one cycle at `n_points` equally spaced t0 (for Figure 8), returning (t0, ΔU_m).
-    pub fn cycle(&self, n_points: usize) -> (Vec<f64>, Vec<f64>) {
+    /// `n_points` must lie in [2, [`limits::MAX_VOLTAGE_POINTS`]].
+    pub fn cycle(&self, n_points: u64) -> Result<(Vec<f64>, Vec<f64>)> {
+        let n = limits::count("n_points", n_points, 2, limits::MAX_VOLTAGE_POINTS)?;
+        Ok(self.scan(n as usize))
+    }
+
+    fn scan(&self, n_points: usize) -> (Vec<f64>, Vec<f64>) {
         let period = self.period_s();
         let t: Vec<f64> = (0..n_points)
             .map(|i| period * i as f64 / n_points as f64)
@@ -96,7 +103,7 @@ impl VoltageCriterion {
     /// converges to the accuracy of f64 arithmetic (the function is unimodal on the bracket).
     pub fn minimum(&self) -> (f64, f64) {
         let n = 4096;
-        let (t, u) = self.cycle(n);
+        let (t, u) = self.scan(n);
         let k = (0..n)
             .min_by(|&i, &j| u[i].total_cmp(&u[j]))
             .expect("n > 0");
