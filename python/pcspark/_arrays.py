@@ -98,3 +98,12 @@ def text(name: str, value) -> str:
 def limit(name: str) -> int:
     """A size limit of the core (``pcspark_core::limits``) as an int."""
     return int(_core.LIMITS[name])
+
+
+def finite_result(what: str, value, **inputs):
+    """``value`` (a number, array or tuple of them) must be finite; otherwise the error lists the
+    inputs it came from, by the names the user wrote."""
+    if all(np.isfinite(np.asarray(v, dtype=np.float64)).all() for v in (value if isinstance(value, tuple) else (value,))):
+        return value
+    given = ", ".join(f"{k} = {v!r:.160}" for k, v in inputs.items())
+    raise ParameterError(f"the {what} is not finite for {given}: allowed inputs that keep it finite")

@@ -14,7 +14,7 @@ import numpy as np
 import polars as pl
 
 from . import _core
-from ._arrays import integer, limit, positive, real, series
+from ._arrays import finite_result, integer, limit, positive, real, series
 from .errors import ParameterError, ShapeError
 
 
@@ -111,9 +111,9 @@ def _conditions(conditions) -> WindConditions:
 def spectra(frequency_hz, conditions: WindConditions) -> tuple[np.ndarray, np.ndarray]:
     """(S_u, S_w): Kaimal along-wind and Panofsky vertical one-sided spectra, m²/s² per Hz."""
     a = _conditions(conditions)._core_args()
-    return _core.wind_spectra(
-        series("frequency_hz", frequency_hz), mean_speed_m_s=a["mean_speed_m_s"], height_m=a["height_m"], roughness_m=a["roughness_m"]
-    )
+    f = series("frequency_hz", frequency_hz)
+    s = _core.wind_spectra(f, mean_speed_m_s=a["mean_speed_m_s"], height_m=a["height_m"], roughness_m=a["roughness_m"])
+    return finite_result("spectrum", s, frequency_hz=f, conditions=conditions)
 
 
 def buffeting_force(
@@ -133,12 +133,10 @@ def buffeting_force(
         attack_angle_rad=a["attack_angle_rad"], diameter_m=real("diameter_m", diameter_m, "m"),
         drag_coefficient=real("drag_coefficient", drag_coefficient), lift_coefficient=real("lift_coefficient", lift_coefficient),
     )
-    if not all(math.isfinite(f) for f in force):
-        raise ParameterError(
-            f"u_m_s = {u_m_s} m/s, w_m_s = {w_m_s} m/s: the buffeting force {force} N/m is not finite;"
-            " allowed gusts with a finite force"
-        )
-    return force
+    return finite_result(
+        "buffeting force", force, u_m_s=u_m_s, w_m_s=w_m_s, conditions=conditions, diameter_m=diameter_m,
+        drag_coefficient=drag_coefficient, lift_coefficient=lift_coefficient,
+    )
 
 
 __all__ = ["WindConditions", "WindField", "TABLE_4", "wind_field", "spectra", "buffeting_force"]

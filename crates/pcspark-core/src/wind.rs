@@ -19,7 +19,7 @@
 //! Song et al. are not available to us.
 
 use crate::check;
-use crate::error::{Error, Result};
+use crate::error::{Error, Num, Result};
 use crate::limits;
 use crate::random::Stream;
 use std::f64::consts::{PI, TAU};
@@ -216,7 +216,11 @@ fn validate_sampling(sampling: &WindSampling, positions_m: &[f64]) -> Result<()>
         return Err(Error::out_of_range(
             "dt_s",
             sampling.dt_s,
-            format!("(0, {}] (Nyquist of the cut-off)", 0.5 / sampling.cutoff_hz),
+            format!(
+                "(0, 0.5 / cutoff_hz] = (0, {}] (Nyquist of cutoff_hz = {} Hz)",
+                Num(0.5 / sampling.cutoff_hz),
+                Num(sampling.cutoff_hz)
+            ),
             "s",
         ));
     }

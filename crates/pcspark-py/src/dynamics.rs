@@ -226,7 +226,12 @@ fn dynamics_low_pass<'py>(
     let x = x.as_slice()?;
     pcspark_core::check::finite_series("x", x)?;
     pcspark_core::check::positive("sample_hz", sample_hz, "Hz")?;
-    pcspark_core::check::within("cutoff_hz", cutoff_hz, 1e-9, 0.45 * sample_hz, "Hz")?;
+    if !(cutoff_hz >= 1e-9 && cutoff_hz <= 0.45 * sample_hz) {
+        let allowed = format!("[1e-9, 0.45 * sample_hz] = [1e-9, {}]", 0.45 * sample_hz);
+        return Err(
+            pcspark_core::Error::out_of_range("cutoff_hz", cutoff_hz, allowed, "Hz").into(),
+        );
+    }
     Ok(pcspark_core::dynamics::filter::low_pass(x, cutoff_hz, sample_hz).into_pyarray(py))
 }
 

@@ -7,7 +7,7 @@
 
 use super::{ContactPair, SparkConstants};
 use crate::check;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use std::f64::consts::PI;
 
 /// θm² − θ0² per unit I²/(n F), i.e. π μ H (ρ1+ρ2)² / (64 L), in K²·N/A².
@@ -167,8 +167,14 @@ pub fn spot_temperatures_k(
             );
             let theta = match model {
                 TemperatureModel::WiedemannFranz => spot_temperature_k(i, f, m, &pair, constants),
+                // A contact voltage beyond f64 is reported against the input that caused it.
                 TemperatureModel::Kohlrausch(table) => {
-                    table.spot_temperature_k(i, f, m, &pair, constants)?
+                    match table.spot_temperature_k(i, f, m, &pair, constants) {
+                        Err(Error::OutOfRange { parameter, .. }) if parameter == "voltage_v" => {
+                            f64::INFINITY
+                        }
+                        other => other?,
+                    }
                 }
             };
             finite_temperature(k, theta, series, constants)

@@ -1,0 +1,283 @@
+"""Property-based fuzzing of every public function (issue 11).
+
+One argument of a valid call (or one key of a valid TOML file) is replaced by a hostile value:
+NaN, ±inf, ±1e300, 1e-300, 0, −1, 2**63, 2**64, strings, lists, dicts, bools, None, complex,
+2-D, empty or non-contiguous arrays. Property: the call returns finite results, or raises a
+pcspark error that is a ``ValueError``/``TypeError`` (``SimulationError`` for a diverged run) and
+whose message names the argument (or TOML key) that was replaced. Examples per test are bounded
+(``FUZZ``) so the whole file takes about a minute on CI; failures found are kept as regression
+tests in tests/test_hardening.py.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+import polars as pl
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import pcspark
+from pcspark import dynamics, grid, wind
+from pcspark.dynamics import tomllib
+from pcspark.errors import PcsparkError, SimulationError
+
+FUZZ = settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+SLOW_FUZZ = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+_SCALARS = [
+    math.nan, math.inf, -math.inf, 1e300, -1e300, 1e-300, -1e-300, 0, 0.0, -1, 5e-324,
+    2**63, 2**64, -(2**64), 2**70, True, False, None, "abc", "", "1.5", 1j,
+]
+_CONTAINERS = [[], [1.0, 2.0], [[1.0, 2.0], [3.0, 4.0]], {}, {"a": 1}, (11.5, 1, 3, 20), object()]
+_ARRAYS = [
+    np.array([]),
+    np.ones((2, 2)),
+    np.arange(10.0)[::2],
+    np.array([1.0, np.nan]),
+    np.array([True, False]),
+    np.array(["a", "b"]),
+    np.array([1 + 1j]),
+    np.array([1e308, 1e308]),
+]
+
+#: Any hostile value: a scalar, a container, an array, or a random float.
+hostile = st.one_of(
+    st.sampled_from(_SCALARS),
+    st.sampled_from(_CONTAINERS),
+    st.sampled_from(_ARRAYS),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.integers(min_value=-(2**70), max_value=2**70),
+)
+
+
+def _finite(value) -> bool:
+    if isinstance(value, (int, np.integer)):
+        return True
+    if isinstance(value, (float, np.floating)):
+        return bool(np.isfinite(value))
+    if isinstance(value, np.ndarray):
+        return value.dtype.kind not in "fc" or bool(np.isfinite(value).all())
+    if isinstance(value, pl.DataFrame):
+        return all(_finite(value[c].to_numpy()) for c in value.columns if value[c].dtype.is_float())
+    if isinstance(value, (tuple, list)):
+        return all(_finite(v) for v in value)
+    if isinstance(value, dict):
+        return all(_finite(v) for v in value.values())
+    if hasattr(value, "__dataclass_fields__"):
+        return all(_finite(getattr(value, f)) for f in value.__dataclass_fields__ if not f.startswith("_"))
+    return True
+
+
+def check(call, name: str | None):
+    """Run ``call``; it must give finite results or a named pcspark error."""
+    try:
+        result = call()
+    except SimulationError:
+        return None
+    except PcsparkError as exc:
+        assert isinstance(exc, (ValueError, TypeError)), repr(exc)
+        if name is not None:
+            assert name in str(exc), f"error does not name {name!r}: {exc}"
+        return None
+    assert _finite(result), f"non-finite result: {result!r}"
+    return result
+
+
+def fuzz_kwargs(fn, base: dict, data, *, names: dict | None = None):
+    """Replace one argument of ``fn(**base)`` by a hostile value and check the outcome."""
+    key = data.draw(st.sampled_from(sorted(base)))
+    kwargs = dict(base, **{key: data.draw(hostile)})
+    check(lambda: fn(**kwargs), (names or {}).get(key, key))
+
+
+SPOT = dict(current_a=300.0, force_n=100.0, n_spots=11.5, hardness_pa=3.6e8, rho_strip_ohm_m=7e-6, rho_wire_ohm_m=2.39e-8)
+
+
+@FUZZ
+@given(st.data())
+def test_spot_temperature(data):
+    fuzz_kwargs(pcspark.spot_temperature, dict(SPOT, mu=0.85, lorenz=2.54e-8, theta0_k=293.15, model="kohlrausch"), data)
+
+
+@FUZZ
+@given(st.data())
+def test_contact_resistance(data):
+    base = {k: v for k, v in SPOT.items() if k != "current_a"}
+    fuzz_kwargs(pcspark.contact_resistance, dict(base, mu=0.85), data)
+
+
+@FUZZ
+@given(st.data())
+def test_voltage_margin(data):
+    base = dict(speed_kmh=300.0, contact_width_m=0.025, amplitude_v=27.5e3, frequency_hz=50.0, breakdown_v=20.0, n_points=50)
+    fuzz_kwargs(pcspark.voltage_margin, base, data)
+    fuzz_kwargs(pcspark.voltage_margin, dict(base, detachment_s=3e-4), data)
+    fuzz_kwargs(pcspark.detachment_time, dict(speed_kmh=300.0, contact_width_m=0.025), data)
+
+
+_FORCE = 100.0 + 60.0 * np.sin(np.arange(200) * 0.1)
+_CURRENT = np.full(200, 300.0)
+
+
+@FUZZ
+@given(st.data())
+def test_spark_rate(data):
+    base = dict(
+        force_n=_FORCE, current_a=_CURRENT, material="paper", strip="pure-carbon", hardness_pa=3.6e8,
+        rho_strip_ohm_m=7e-6, rho_wire_ohm_m=2.39e-8, boiling_k=2835.0, mu=0.85, lorenz=2.54e-8,
+        theta0_k=293.15, repetitions=3, seed=1, spots=pcspark.SpotCounts(), first_repetition=0,
+        n_threads=1, level=0.95, batch=2,
+    )
+    # The boiling point must lie above θ0: a bad θ0 may be reported against either.
+    fuzz_kwargs(pcspark.spark_rate, base, data, names={"theta0_k": "_k", "boiling_k": "_k"})
+
+
+@FUZZ
+@given(st.data())
+def test_spot_counts_and_trace(data):
+    field = data.draw(st.sampled_from(["mean", "std", "minimum", "maximum"]))
+    spots = pcspark.SpotCounts(**{field: data.draw(hostile)})
+    name = {"minimum": "spot", "maximum": "spot"}.get(field, "spot")
+    check(lambda: pcspark.spark_rate(_FORCE, _CURRENT, spots=spots), name)
+    r = pcspark.spark_rate(_FORCE, _CURRENT, repetitions=2)
+    check(lambda: r.trace(data.draw(hostile)), "repetition")
+
+
+@FUZZ
+@given(hostile)
+def test_materials(value):
+    check(lambda: pcspark.wire_material(value), "material")
+    check(lambda: pcspark.strip_resistivity(value), "strip")
+
+
+_WIND = dict(speed_m_s=20.0, attack_angle_deg=20.0, height_m=6.0, roughness_m=0.05, coherence_decay=16.0)
+
+
+@FUZZ
+@given(st.data())
+def test_wind(data):
+    key = data.draw(st.sampled_from(sorted(_WIND)))
+    c = wind.WindConditions(**dict(_WIND, **{key: data.draw(hostile)}))
+    check(lambda: wind.spectra([0.1, 1.0], c), None)
+    check(lambda: wind.buffeting_force(1.0, 0.5, c), None)
+    ok = wind.WindConditions(20.0)
+    fuzz_kwargs(lambda **k: wind.spectra(k["frequency_hz"], k["conditions"]), dict(frequency_hz=[0.1, 1.0], conditions=ok), data)
+    fuzz_kwargs(wind.buffeting_force, dict(u_m_s=1.0, w_m_s=0.5, conditions=ok, diameter_m=0.0139, drag_coefficient=1.2, lift_coefficient=0.1), data)
+    base = dict(conditions=ok, positions_m=[0.0, 10.0], duration_s=1.0, dt_s=0.05, frequencies=16, cutoff_hz=5.0, seed=0)
+    fuzz_kwargs(wind.wind_field, base, data)
+
+
+@FUZZ
+@given(st.data())
+def test_low_pass_and_check_ranges(data):
+    base = dict(x=np.sin(np.arange(100) * 0.3), cutoff_hz=20.0, sample_hz=500.0)
+    fuzz_kwargs(dynamics.low_pass, base, data)
+    stats = {"mean_n": data.draw(hostile)}
+    check(lambda: dynamics.check_ranges(stats, {"mean_n": (100.0, 120.0)}), "mean_n")
+
+
+def test_current_at_rejects_non_finite_times():
+    run = grid.GridRun(pl.DataFrame({"time_s": [0.0, 1.0], "current_a": [1.0, 2.0], "current_rms_a": [1.0, 2.0]}), pl.DataFrame(), 1.0, 1.0, 0.5, 0.0)
+    for t in ([np.nan], [np.inf], [[0.5]], ["a"], [2.0]):
+        check(lambda: run.current_at(t), "time_s")
+
+
+#: A small valid catenary run: 4 spans, 2 m elements, 2 ms steps (≈ 0.3 s per run).
+TINY = {
+    "catenary": {"spans": 4},
+    "simulation": {"element_length_m": 2.0, "dt_s": 2e-3, "evaluation_first_span": 1, "evaluation_spans": 1},
+}
+
+
+def _leaves(table: dict, prefix: str = ""):
+    for k, v in table.items():
+        path = f"{prefix}{k}"
+        if isinstance(v, dict):
+            yield from _leaves(v, path + ".")
+        else:
+            yield path
+
+
+def _mutated(text: str, data) -> tuple[dict, str]:
+    """One key of ``text`` replaced by a hostile TOML value, deleted, or a typo key added."""
+    doc = tomllib.loads(text)
+    path = data.draw(st.sampled_from(sorted(_leaves(doc))))
+    *parents, last = path.split(".")
+    table = doc
+    for p in parents:
+        table = table[p]
+    action = data.draw(st.sampled_from(["replace", "replace", "replace", "delete", "unknown"]))
+    if action == "delete":
+        del table[last]
+    elif action == "unknown":
+        table[last + "_typo"] = 1.0
+        path = f"{path}_typo"
+    else:
+        table[last] = data.draw(
+            st.sampled_from([math.nan, math.inf, -math.inf, 1e300, -1e300, 1e-300, 0, -1, 2**63 - 1, "abc", [], [1.0, 2.0], True])
+        )
+    return doc, path
+
+
+@SLOW_FUZZ
+@given(st.data())
+def test_simulate_with_a_mutated_catenary(data):
+    base = dynamics.tomllib.loads(dynamics.config_text("en50318_2018", TINY))
+    doc, path = _mutated(dynamics.to_toml(base), data)
+    # A key whose bad value makes a dependent key invalid is reported at either.
+    check(lambda: pcspark.simulate(doc, 300.0), None)
+
+
+@FUZZ
+@given(st.data())
+def test_catenary_errors_name_a_key_of_the_file(data):
+    base = dynamics.tomllib.loads(dynamics.config_text("en50318_2018", TINY))
+    doc, path = _mutated(dynamics.to_toml(base), data)
+    keys = set(_leaves(doc)) | set(_leaves(base)) | {"simulation.start_m", "simulation.end_m", "irregularity.wavelength_m"}
+    try:
+        pcspark._core.dynamics_check_config(dynamics.to_toml(doc))
+    except PcsparkError as exc:
+        m = re.match(r"invalid configuration at '([^']*)'|([\w.\[\]]+)(?: \(.*\))? = |length mismatch: ([\w.]+)", str(exc))
+        named = re.sub(r"\[\d+\]", "", next(g for g in m.groups() if g is not None)) if m else None
+        tables = {k.rsplit(".", 1)[0] for k in keys}
+        assert named in keys or named in tables, f"{path}: {exc}"
+
+
+@SLOW_FUZZ
+@given(st.data())
+def test_static_analysis(data):
+    base = dict(config="en50318_2018", positions_m=[60.0, 70.0], force_n=100.0, overrides=TINY)
+    fuzz_kwargs(dynamics.static_analysis, base, data, names={"config": None, "overrides": None})
+    check(lambda: pcspark.simulate("en50318_2018", data.draw(hostile), overrides=TINY), "speed_kmh")
+
+
+@FUZZ
+@given(st.data())
+def test_grid_validate_config(data):
+    doc, path = _mutated(grid.example_config(), data)
+    check(lambda: grid.validate_config(dynamics.to_toml(doc)), None)
+
+
+_CELLS = st.sampled_from(["1.0", "-1", "0", "abc", "", "nan", "inf", "true", "1e400", "\"x\"", "1,2", "\u00e9"])
+
+
+@FUZZ
+@given(st.data())
+def test_read_series(tmp_path_factory, data):
+    rows = data.draw(st.lists(st.tuples(_CELLS, _CELLS, _CELLS), max_size=5))
+    header = data.draw(st.sampled_from(["time_s,force_n,current_a", "t,force,current", "time_s,force_n", ""]))
+    path = tmp_path_factory.mktemp("s") / data.draw(st.sampled_from(["s.csv", "s.parquet", "s.txt"]))
+    path.write_text(header + "\n" + "\n".join(",".join(r) for r in rows) + "\n")
+    frame = check(lambda: pcspark.read_series(path), None)
+    if frame is not None:
+        assert frame.columns == ["time_s", "force_n", "current_a"]
+        assert np.all(np.diff(frame["time_s"].to_numpy()) > 0)
+
+
+@pytest.mark.parametrize("value", [None, 1, 1.5, [], object()])
+def test_read_series_path_types(value):
+    check(lambda: pcspark.read_series(value), "path")
