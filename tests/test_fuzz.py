@@ -281,3 +281,30 @@ def test_read_series(tmp_path_factory, data):
 @pytest.mark.parametrize("value", [None, 1, 1.5, [], object()])
 def test_read_series_path_types(value):
     check(lambda: pcspark.read_series(value), "path")
+
+
+_STUDY = tomllib.loads((__import__("pathlib").Path(__file__).parents[1] / "examples" / "study_irregularity_material.toml").read_text())
+
+
+@FUZZ
+@given(st.data())
+def test_study_file(data):
+    """A study file with one key of [base] or [vary] replaced, deleted or misspelt: cases, or a
+    pcspark error (the study schema names the key path itself)."""
+    import copy
+
+    from pcspark.study.schema import load_study
+
+    doc = copy.deepcopy(_STUDY)
+    table = data.draw(st.sampled_from(["base", "vary"]))
+    key = data.draw(st.sampled_from(sorted(doc[table])))
+    action = data.draw(st.sampled_from(["replace", "replace", "delete", "unknown"]))
+    if action == "delete":
+        del doc[table][key]
+    elif action == "unknown":
+        doc[table][key + "_typo"] = 1.0
+    else:
+        doc[table][key] = data.draw(hostile)
+    cases = check(lambda: load_study(doc), None)
+    if cases is not None:
+        assert all(isinstance(c, dict) for c in cases[0])
