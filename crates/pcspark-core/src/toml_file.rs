@@ -36,24 +36,39 @@ fn key_path(parent: &str, message: &str) -> String {
     }
 }
 
-/// A TOML syntax error: no key path yet, so the line and column of the offending text.
+/// A TOML syntax error: serde has no path yet, so the key written on the offending line (under
+/// its `[table]` header, when the line has a `key =`) and the line and column.
 fn syntax_error(text: &str, e: &toml::de::Error) -> Error {
-    let at = match e.span() {
-        Some(span) => {
-            let start = span.start.min(text.len());
-            let start = (0..=start)
-                .rev()
-                .find(|&i| text.is_char_boundary(i))
-                .unwrap_or(0);
-            let before = &text[..start];
-            let line = before.matches('\n').count() + 1;
-            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
-            format!(" (line {line}, column {column})")
+    let (mut path, mut at) = (String::new(), String::new());
+    if let Some(span) = e.span() {
+        let start = (0..=span.start.min(text.len()))
+            .rev()
+            .find(|&i| text.is_char_boundary(i))
+            .unwrap_or(0);
+        let before = &text[..start];
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        at = format!(
+            " (line {}, column {})",
+            before.matches('\n').count() + 1,
+            start - line_start + 1
+        );
+        let line = text[line_start..].lines().next().unwrap_or("");
+        let table = before
+            .lines()
+            .map(str::trim)
+            .filter(|l| l.starts_with('['))
+            .last()
+            .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim());
+        if let Some((key, _)) = line.split_once('=') {
+            let key = key.trim();
+            path = match table {
+                Some(t) if !line.trim_start().starts_with('[') => format!("{t}.{key}"),
+                _ => key.to_string(),
+            };
         }
-        None => String::new(),
-    };
+    }
     Error::Config {
-        path: String::new(),
+        path,
         message: format!("TOML syntax error{at}: {}", e.message()),
     }
 }
@@ -108,7 +123,7 @@ mod tests {
     fn syntax_errors_give_line_and_column() {
         match from_toml::<Outer>("[inner]\nx_m = = 1\n") {
             Err(Error::Config { path, message }) => {
-                assert_eq!(path, "");
+                assert_eq!(path, "inner.x_m");
                 assert!(message.contains("line 2"), "{message}");
             }
             other => panic!("{other:?}"),
