@@ -55,9 +55,9 @@ fn syntax_error(text: &str, e: &toml::de::Error) -> Error {
         let line = text[line_start..].lines().next().unwrap_or("");
         let table = before
             .lines()
+            .rev()
             .map(str::trim)
-            .filter(|l| l.starts_with('['))
-            .last()
+            .find(|l| l.starts_with('['))
             .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim());
         if let Some((key, _)) = line.split_once('=') {
             let key = key.trim();
