@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import polars as pl
 
 from . import _core
+from ._arrays import text
 
 
 @dataclass(frozen=True)
@@ -54,13 +55,13 @@ DEFAULT_HARDNESS_BASIS = HARDNESS_BASES[0]
 
 def wire_material(name: str, hardness_basis: str = DEFAULT_HARDNESS_BASIS) -> WireMaterial:
     """The built-in contact-wire material ``name`` (case-insensitive), H on ``hardness_basis``."""
-    d = _core.wire_material(name, hardness_basis)
+    d = _core.wire_material(text("material", name), text("hardness_basis", hardness_basis))
     return WireMaterial(**d)
 
 
 def strip_resistivity(name: str) -> float:
     """Resistivity ρ1 (Ω·m) of the built-in strip material ``name``."""
-    return _core.strip_resistivity(name)
+    return _core.strip_resistivity(text("strip", name))
 
 
 def wire_materials(hardness_basis: str = DEFAULT_HARDNESS_BASIS) -> pl.DataFrame:
