@@ -278,3 +278,22 @@ def test_relative_files_are_read_next_to_the_study_file(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     cases, _ = load_study(tmp_path / "sub" / "s.toml")
     assert cases[0]["current"] == str((tmp_path / "sub" / "i.csv").resolve())
+
+
+def test_wind_enters_the_dynamics_overrides_and_the_cache_key(monkeypatch):
+    """The chain's side of issue 7: a case's wind becomes ``wind_overrides(condition, seed=...)``
+    of the catenary and a dynamics-relevant input (the wind model itself is tested in test_wind)."""
+    seen = []
+
+    def fake(condition, *, seed=0):
+        seen.append(condition)
+        return {"wind": {"condition": str(condition), "seed": seed}}
+
+    monkeypatch.setattr(pcspark.wind, "wind_overrides", fake, raising=False)
+    full = pcspark.study.schema.with_defaults({"wind": "W3", "wind_seed": 4})
+    assert chain.dynamics_overrides(full)["wind"] == {"condition": "W3", "seed": 4}
+    chain.dynamics_overrides(pcspark.study.schema.with_defaults({"wind": {"speed_m_s": 25.0, "attack_angle_deg": 30.0}}))
+    assert seen[-1] == pcspark.wind.WindConditions(25.0, 30.0)
+    keys = {chain.dynamics_key(c) for c in ({}, {"wind": "W3"}, {"wind": "W4"}, {"wind": "W3", "wind_seed": 1})}
+    assert len(keys) == 4
+    assert chain.dynamics_key({"wind_seed": 1}) == chain.dynamics_key({})  # calm: the wind seed does not matter
