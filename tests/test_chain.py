@@ -1,7 +1,7 @@
 """The chain (issue 8): one case, studies, resumption, the dynamics cache, arcs/NQ, the location
 map, current resampling, schema errors and the reproduction's shape.
 
-Coarse numerics on a 5-span line (≈ 0.6 s per dynamics run) keep this file at ≈ 30 s of CI.
+Coarse numerics on a 5-span line (≈ 0.6 s per dynamics run) keep this file at ≈ 30 s of CPU.
 """
 
 import json
@@ -191,7 +191,7 @@ def test_resumed_study_after_sigkill_equals_an_uninterrupted_one(tmp_path):
 def test_study_cli_json_and_plots(tmp_path):
     study_file = tmp_path / "s.toml"
     _write_study(study_file)
-    proc = subprocess.run([sys.executable, "-m", "pcspark", "study", str(study_file), "--out", str(tmp_path / "o"), "--json", "--plot"],
+    proc = subprocess.run([sys.executable, "-m", "pcspark", "study", str(study_file), "--out", str(tmp_path / "o"), "--json", "--plot", "--workers", "1"],
                           capture_output=True, text=True, check=True)
     rows = json.loads(proc.stdout)
     assert len(rows) == 6 and {"eta", "nq_pct", "irregularity_amplitude_m"} <= set(rows[0])
@@ -228,7 +228,7 @@ def test_bad_study_files_name_the_key_path(study, message):
 def test_sampling_study_runs_the_plan_and_keeps_it_in_the_output_directory(tmp_path):
     pytest.importorskip("pcspark.study.sampling")
     study = {"base": BASE, "sampling": {"method": "lhs", "n": 3, "seed": 2, "parameters": {"current": {"distribution": "uniform", "low": 100.0, "high": 400.0}}}}
-    table = run_study(study, out=tmp_path)
+    table = run_study(study, out=tmp_path, workers=1)
     assert table.height == 3 and (tmp_path / "plan.json").exists()
     assert table["current"].min() >= 100.0 and table["current"].max() <= 400.0
     assert table["dynamics_key"].n_unique() == 1  # the current is spark-only: one dynamics run
