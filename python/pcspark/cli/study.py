@@ -45,7 +45,8 @@ def _varied(table: pl.DataFrame) -> list[str]:
     from ..study.run import RESULT_COLUMNS
     from ..study.schema import CASE_KEYS
 
-    return [c for c in table.columns if c in CASE_KEYS and c not in RESULT_COLUMNS and table[c].dtype != pl.Struct and table[c].n_unique() > 1]
+    scalar = (pl.Struct, pl.List)
+    return [c for c in table.columns if c in CASE_KEYS and c not in RESULT_COLUMNS and not isinstance(table[c].dtype, scalar) and table[c].n_unique() > 1]
 
 
 def _study_plots(table: pl.DataFrame, cases: list[dict], out: Path) -> list[Path]:
@@ -57,10 +58,12 @@ def _study_plots(table: pl.DataFrame, cases: list[dict], out: Path) -> list[Path
         path = out / f"eta_vs_{name}.png"
         eta_vs_parameter_figure(table, name).savefig(path, dpi=120)
         written.append(path)
-    span, droppers = span_layout(cases[0])
-    row = table.row(0, named=True)
+    done = [i for i, loc in enumerate(table["location_eta"].to_list()) if loc is not None] if "location_eta" in table.columns else []
+    if not done:
+        return written
+    span, droppers = span_layout(cases[done[0]])
     path = out / "location_map.png"
-    location_map_figure(row["location_eta"], span, droppers, label="(first case)").savefig(path, dpi=120)
+    location_map_figure(table["location_eta"][done[0]].to_list(), span, droppers, label=f"(case {done[0]})").savefig(path, dpi=120)
     return written + [path]
 
 
@@ -86,12 +89,16 @@ def study_cmd(study_file, out, workers, scheduler, as_json, plot, retry_failed):
             bar.close()
         if client is not None:
             client.close()
+    if "error" in table.columns:
+        failed = table.filter(pl.col("error").is_not_null()).height
+        if failed:
+            click.echo(f"pcspark: {failed} case(s) failed (their `error` column says why; --retry-failed reruns them)", err=True)
     if as_json:
-        click.echo(json.dumps(table.drop("location_eta").to_dicts()))
+        click.echo(json.dumps(table.drop("location_eta", strict=False).to_dicts()))
     else:
-        params = [c for c in _varied(table)]
+        shown = [c for c in (*_varied(table), *_SHOWN, "error") if c in table.columns]
         with pl.Config(tbl_rows=-1, tbl_cols=-1, float_precision=5, tbl_width_chars=250, fmt_str_lengths=40):
-            click.echo(table.select(*params, *_SHOWN))
+            click.echo(table.select(shown))
         click.echo(f"wrote {out / 'results.parquet'}")
     if plot:
         for path in _study_plots(table, make_study(study_file, out).cases, out):
