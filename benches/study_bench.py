@@ -164,12 +164,13 @@ def chain_saltelli(n: int, directory: Path) -> dict:
             os.chdir(cwd)
     result = analyse(directory / "local")
     figure(result).savefig(directory / "sensitivity.png", dpi=120)
-    drop = [c for c in ("wall_s",) if c in tables["local"].columns]
+    drop = [c for c in tables["local"].columns if c.endswith("wall_s")]  # timings differ, nothing else may
     return {
         "cases": tables["local"].height,
         "fifth_parameter": spots or "mu (the case schema has no a-spot mean)",
         "wall_s": timings,
         "same_table": tables["local"].drop(drop).equals(tables["dask"].drop(drop)),
+        "timing_columns_ignored": drop,
         "sensitivity": result,
     }
 

@@ -111,3 +111,12 @@ def test_cli_prints_json_and_draws_the_chart(ishigami_dir, tmp_path):
     assert text.exit_code == 0 and "x2" in text.output and "ST" in text.output
     bad = CliRunner().invoke(main, ["sensitivity", str(ishigami_dir), "--output", "nope"])
     assert bad.exit_code == 2 and "--output 'nope': not a column" in bad.output
+
+
+def test_a_plan_kept_elsewhere_is_named_with_plan(ishigami_dir, tmp_path):
+    import shutil
+
+    shutil.copy(ishigami_dir / "results.parquet", tmp_path / "results.parquet")
+    out = CliRunner().invoke(main, ["sensitivity", str(tmp_path), "--plan", str(ishigami_dir / "plan.json"), "--json"])
+    assert out.exit_code == 0, out.output
+    assert json.loads(out.output) == analyse(ishigami_dir)

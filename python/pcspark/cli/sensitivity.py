@@ -17,14 +17,15 @@ def _cell(value) -> str:
 @click.argument("directory", type=click.Path(exists=True, file_okay=False))
 @click.option("--output", default="eta", show_default=True, help="The results column to analyse.")
 @click.option("--parameters", help="Comma-separated inputs of a study without a sampling plan (default: its varied case keys).")
+@click.option("--plan", "plan_path", type=click.Path(exists=True, dir_okay=False), help="The study's plan.json (default: DIRECTORY/plan.json).")
 @click.option("--json", "as_json", is_flag=True, help='Print {"output", "method", "parameters": [{"name", "s1", "s1_conf", "st", "st_conf", ...}]}.')
 @click.option("--plot", type=click.Path(dir_okay=False), help="Write a bar chart of the indices to this PNG.")
-def sensitivity_cmd(directory, output, parameters, as_json, plot):
+def sensitivity_cmd(directory, output, parameters, plan_path, as_json, plot):
     """Sobol indices (Saltelli plan), Morris elementary effects (Morris plan) and standardised
     regression coefficients (any study) of a study directory's results.parquet."""
     from ..study.sensitivity import analyse, figure
 
-    result = analyse(directory, output, parameters=parameters.split(",") if parameters else None)
+    result = analyse(directory, output, parameters=parameters.split(",") if parameters else None, plan_path=plan_path)
     if plot:
         fig = figure(result)
         fig.savefig(plot, dpi=120)

@@ -75,11 +75,13 @@ def _src_entries(table: pl.DataFrame, names: list[str], output: str) -> tuple[di
 
 
 def analyse(directory: str | Path, output: str = "eta", *, table: pl.DataFrame | None = None,
-            parameters: list[str] | None = None, seed: int = 0) -> dict:
+            parameters: list[str] | None = None, plan_path: str | Path | None = None, seed: int = 1) -> dict:
     """Sensitivity of ``output`` in the study directory: ``{"output", "method", "cases",
     "r2", "parameters": [{"name", "s1", "s1_conf", "st", "st_conf", "mu_star", "mu_star_conf",
     "sigma", "src"}]}`` (indices a method does not give are None). ``parameters`` names the
-    inputs of a study without a plan (default: the varied columns of its case store)."""
+    inputs of a study without a plan (default: the varied columns of its case store);
+    ``plan_path`` a plan kept elsewhere than ``directory/plan.json``; ``seed`` the bootstrap's
+    (≥ 1: SALib's Sobol analysis leaves a seed of 0 unseeded), so the intervals repeat."""
     directory = Path(directory)
     if table is None:
         path = directory / RESULTS_FILE
@@ -88,7 +90,7 @@ def analyse(directory: str | Path, output: str = "eta", *, table: pl.DataFrame |
         table = pl.read_parquet(path)
     if output not in table.columns:
         raise ConfigError(f"--output {output!r}: not a column of the results (columns: {', '.join(table.columns)})")
-    plan_path = directory / PLAN_FILE
+    plan_path = Path(plan_path) if plan_path is not None else directory / PLAN_FILE
     record = read_plan(plan_path) if plan_path.exists() else None
     names = record["names"] if record else (parameters or _varied_parameters(directory, table, output))
     entries = {n: dict.fromkeys(("s1", "s1_conf", "st", "st_conf", "mu_star", "mu_star_conf", "sigma", "src")) for n in names}
@@ -108,6 +110,8 @@ def analyse(directory: str | Path, output: str = "eta", *, table: pl.DataFrame |
 
 
 def _salib_indices(record: dict, y: np.ndarray, entries: dict, seed: int) -> None:
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 1:
+        raise ConfigError(f"seed = {seed!r}: expected a whole number ≥ 1 (the bootstrap's seed)")
     missing = int(np.isnan(y).sum())
     if missing:
         raise ConfigError(
