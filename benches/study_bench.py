@@ -124,7 +124,7 @@ def spark_only(n_cases: int, workers: int | None) -> dict:
 CHAIN_NUMERICS = {"simulation": {"vertical_plane": True, "dt_s": 0.001, "element_length_m": 0.5}}
 
 
-def chain_saltelli(n: int, directory: Path) -> dict:
+def chain_saltelli(n: int, directory: Path, places=("local", "dask")) -> dict:
     """The issue's Saltelli study over five chain parameters, run locally (2 workers) and on a
     local Dask cluster of 2 worker processes; the two tables compared (wall_s aside)."""
     from dask.distributed import Client, LocalCluster
@@ -147,7 +147,7 @@ def chain_saltelli(n: int, directory: Path) -> dict:
         "sampling": {"method": "saltelli", "n": n, "seed": 7, "parameters": parameters},
     }
     timings, tables = {}, {}
-    for where in ("local", "dask"):
+    for where in places:
         out = directory / where
         out.mkdir(parents=True)
         cwd = os.getcwd()
@@ -169,7 +169,7 @@ def chain_saltelli(n: int, directory: Path) -> dict:
         "cases": tables["local"].height,
         "fifth_parameter": spots or "mu (the case schema has no a-spot mean)",
         "wall_s": timings,
-        "same_table": tables["local"].drop(drop).equals(tables["dask"].drop(drop)),
+        "same_table": tables["local"].drop(drop).equals(tables["dask"].drop(drop)) if "dask" in tables else None,
         "timing_columns_ignored": drop,
         "sensitivity": result,
     }
@@ -182,6 +182,7 @@ def main() -> None:
     parser.add_argument("--spark-cases", type=int, default=10_000)
     parser.add_argument("--skip-scaling", action="store_true")
     parser.add_argument("--chain", type=int, metavar="N", help="also the Saltelli study of the chain with n = N (a power of two)")
+    parser.add_argument("--chain-local-only", action="store_true", help="the chain study locally only (no Dask run)")
     parser.add_argument("--chain-dir", type=Path, help="where the chain study goes (default: a temporary directory)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
@@ -209,7 +210,7 @@ def main() -> None:
     out["spark_only"] = spark_only(args.spark_cases, None)
     if args.chain:
         directory = args.chain_dir or Path(tempfile.mkdtemp(prefix="pcspark_chain_saltelli_"))
-        out["chain"] = chain_saltelli(args.chain, directory)
+        out["chain"] = chain_saltelli(args.chain, directory, ("local",) if args.chain_local_only else ("local", "dask"))
         out["chain"]["directory"] = str(directory)
     out["load_avg_after"] = os.getloadavg()
     if args.json:
@@ -232,8 +233,9 @@ def main() -> None:
     )
     if "chain" in out:
         c = out["chain"]
+        dask = f"Dask LocalCluster 2 processes {c['wall_s']['dask']:.0f} s; " if "dask" in c["wall_s"] else ""
         print(f"chain Saltelli: {c['cases']} cases (fifth parameter: {c['fifth_parameter']}); local 2 workers {c['wall_s']['local']:.0f} s, "
-              f"Dask LocalCluster 2 processes {c['wall_s']['dask']:.0f} s; same table: {c['same_table']}; in {c['directory']}")
+              f"{dask}same table: {c['same_table']}; in {c['directory']}")
         for p in c["sensitivity"]["parameters"]:
             print(f"  {p['name']:26} S1 {p['s1']:7.3f} ± {p['s1_conf']:.3f}   ST {p['st']:7.3f} ± {p['st_conf']:.3f}")
 
