@@ -3,7 +3,10 @@ machine or on a Dask cluster, and the paper's tables.
 
 One module per part: :mod:`.store` (the resumable case store, :class:`Study`), :mod:`.tables`
 (the paper's material, current and contact-resistance tables for a given force series),
-:mod:`.paper` (the paper's published numbers, the one place they are written).
+:mod:`.paper` (the paper's published numbers, the one place they are written); the chain
+(issue 8): :mod:`.schema` (case and study-file schema), :mod:`.chain` (one case: dynamics →
+current → spark kernel, arcs, location map, dynamics cache), :mod:`.run` (:func:`run_study`),
+:mod:`.reproduce` and :mod:`.report` (`pcspark reproduce`, `pcspark demo`).
 """
 
 from __future__ import annotations
@@ -23,6 +26,8 @@ from .tables import (
     table7_materials,
     threshold_force_n,
 )
+from .chain import dynamics_key, run_case
+from .run import run_study
 
 __all__ = [
     "Study",
@@ -41,4 +46,7 @@ __all__ = [
     "threshold_force_n",
     "paper_inconsistency",
     "PAPER_STATE_CURRENTS_A",
+    "dynamics_key",
+    "run_case",
+    "run_study",
 ]
