@@ -225,16 +225,6 @@ def test_bad_study_files_name_the_key_path(study, message):
         study_cases(study)
 
 
-def test_sampling_is_a_clear_error_until_issue_10():
-    try:
-        import pcspark.study.sampling  # noqa: F401
-    except ImportError:
-        with pytest.raises(ConfigError, match="arrive with issue 10"):
-            study_cases({"sampling": {"n": 4}})
-    else:
-        pytest.skip("[sampling] is in this build")
-
-
 def test_wind_case_is_a_clear_error_until_issue_7():
     if hasattr(pcspark.wind, "wind_overrides"):
         pytest.skip("wind on the catenary is in this build")

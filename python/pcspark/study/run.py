@@ -53,9 +53,9 @@ def dynamics_study(cases: list[dict], out: Path) -> Study:
 
 def make_study(source, out: str | Path) -> Study:
     """The :class:`Study` of a study file in ``out`` (store ``study.jsonl``, dynamics cache
-    ``dynamics_cache/``)."""
-    cases, _ = load_study(source)
+    ``dynamics_cache/``, a sampling plan ``plan.json``)."""
     out = Path(out)
+    cases, _ = load_study(source, plan_dir=out)
     runner = functools.partial(run_case, cache_dir=str(out / "dynamics_cache"))
     return Study(cases, runner, out / "study.jsonl")
 

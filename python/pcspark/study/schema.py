@@ -229,11 +229,12 @@ def _sampling_cases(sampling, base: dict, directory: Path) -> list[dict]:
     return [validate_case(c, f"sampling[{i}]") for i, c in enumerate(plan(sampling, base, directory))]
 
 
-def load_study(source) -> tuple[list[dict], Path]:
+def load_study(source, plan_dir: Path | None = None) -> tuple[list[dict], Path]:
     """Cases of a study given as a TOML path or an already parsed mapping; also the directory
-    relative file names are read from."""
+    relative file names are read from. A ``[sampling]`` plan is written to (and on resume read
+    from) ``plan_dir`` — the study's output directory — or else beside the study file."""
     if isinstance(source, Mapping):
-        return study_cases(source, Path.cwd()), Path.cwd()
+        return study_cases(source, plan_dir or Path.cwd()), Path.cwd()
     path = Path(source)
     try:
         study = tomllib.loads(path.read_text(encoding="utf-8"))
@@ -241,7 +242,7 @@ def load_study(source) -> tuple[list[dict], Path]:
         raise ConfigError(f"{path}: cannot read the study file: {exc}") from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: invalid TOML: {exc}") from None
-    return study_cases(study, path.parent), path.parent
+    return study_cases(study, plan_dir or path.parent), path.parent
 
 
 def with_defaults(case: Mapping) -> dict:
