@@ -150,18 +150,13 @@ def chain_saltelli(n: int, directory: Path, places=("local", "dask")) -> dict:
     for where in places:
         out = directory / where
         out.mkdir(parents=True)
-        cwd = os.getcwd()
-        os.chdir(out)  # a study given as a mapping writes its plan to the working directory
-        try:
-            start = time.perf_counter()
-            if where == "local":
-                tables[where] = run_study(study, out=out, workers=2)
-            else:
-                with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, Client(cluster) as client:
-                    tables[where] = run_study(study, out=out, client=client)
-            timings[where] = time.perf_counter() - start
-        finally:
-            os.chdir(cwd)
+        start = time.perf_counter()
+        if where == "local":
+            tables[where] = run_study(study, out=out, workers=2)
+        else:
+            with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, Client(cluster) as client:
+                tables[where] = run_study(study, out=out, client=client)
+        timings[where] = time.perf_counter() - start
     result = analyse(directory / "local")
     figure(result).savefig(directory / "sensitivity.png", dpi=120)
     drop = [c for c in tables["local"].columns if c.endswith("wall_s")]  # timings differ, nothing else may
