@@ -130,17 +130,14 @@ def chain_saltelli(n: int, directory: Path, places=("local", "dask")) -> dict:
     from dask.distributed import Client, LocalCluster
 
     from pcspark.study import run_study
-    from pcspark.study.schema import CASE_KEYS
     from pcspark.study.sensitivity import analyse, figure
 
-    spots = next((k for k in ("spots_mean", "n_spots_mean", "a_spot_mean") if k in CASE_KEYS), None)
     parameters = {
         "speed_kmh": {"distribution": "uniform", "low": 250.0, "high": 320.0},
         "irregularity_amplitude_m": {"distribution": "uniform", "low": 0.0, "high": 0.0015},
         "current": {"distribution": "uniform", "low": 100.0, "high": 400.0},
         "hardness_pa": {"distribution": "normal", "mean": 360e6, "std": 20e6},
-        # The a-spot mean when the case schema has it; else the eq. 7 coefficient μ stands in.
-        spots or "mu": {"distribution": "uniform", "low": 9.0, "high": 14.0} if spots else {"distribution": "uniform", "low": 0.7, "high": 1.0},
+        "spots_mean": {"distribution": "uniform", "low": 9.0, "high": 14.0},
     }
     study = {
         "base": {"catenary": "en50318_2002", "dynamics_overrides": CHAIN_NUMERICS, "repetitions": 20, "seed": 1},
@@ -162,7 +159,6 @@ def chain_saltelli(n: int, directory: Path, places=("local", "dask")) -> dict:
     drop = [c for c in tables["local"].columns if c.endswith("wall_s")]  # timings differ, nothing else may
     return {
         "cases": tables["local"].height,
-        "fifth_parameter": spots or "mu (the case schema has no a-spot mean)",
         "wall_s": timings,
         "same_table": tables["local"].drop(drop).equals(tables["dask"].drop(drop)) if "dask" in tables else None,
         "timing_columns_ignored": drop,
@@ -229,7 +225,7 @@ def main() -> None:
     if "chain" in out:
         c = out["chain"]
         dask = f"Dask LocalCluster 2 processes {c['wall_s']['dask']:.0f} s; " if "dask" in c["wall_s"] else ""
-        print(f"chain Saltelli: {c['cases']} cases (fifth parameter: {c['fifth_parameter']}); local 2 workers {c['wall_s']['local']:.0f} s, "
+        print(f"chain Saltelli: {c['cases']} cases; local 2 workers {c['wall_s']['local']:.0f} s, "
               f"{dask}same table: {c['same_table']}; in {c['directory']}")
         for p in c["sensitivity"]["parameters"]:
             print(f"  {p['name']:26} S1 {p['s1']:7.3f} ± {p['s1_conf']:.3f}   ST {p['st']:7.3f} ± {p['st_conf']:.3f}")

@@ -38,3 +38,16 @@ def test_a_saltelli_study_of_the_chain_writes_its_plan_in_out_and_ranks_current_
     assert json.loads(result.output)["method"] == "saltelli"
     # η rises steeply with the current (Table 6); H ± 1.4 % and μ ± 1.2 % barely move it.
     assert indices["current"]["st"] > 0.8 and max(indices["hardness_pa"]["st"], indices["mu"]["st"]) < 0.1
+
+
+def test_the_a_spot_mean_is_a_spark_only_case_key_and_eta_falls_as_it_rises(tmp_path):
+    from test_chain import BASE
+
+    from pcspark.study import dynamics_key, run_case
+
+    cases = [{**BASE, "spots_mean": m} for m in (9.0, 11.5, 14.0)]
+    assert len({dynamics_key(c) for c in cases}) == 1  # one dynamics run serves them all
+    etas = [run_case(c, cache_dir=tmp_path)["eta"] for c in cases]
+    # More a-spots in parallel: lower constriction resistance (eq. 2), cooler spots, fewer sparks.
+    assert etas[0] > etas[1] > etas[2]
+    assert run_case({**BASE}, cache_dir=tmp_path)["eta"] == etas[1]  # the default is the paper's 11.5

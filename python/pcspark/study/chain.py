@@ -34,7 +34,7 @@ import polars as pl
 
 from ..dynamics import config_text, simulate
 from ..errors import ConfigError
-from ..spark import spark_rate
+from ..spark import SpotCounts, spark_rate
 from .schema import CASE_KEYS, validate_case, with_defaults
 
 try:
@@ -284,6 +284,7 @@ def _spark_kwargs(case: dict) -> dict:
     kwargs = {n: case[n] for n in names}
     if case["hardness_basis"] is not None:  # the Table 7 basis (pcspark.materials.HARDNESS_BASES)
         kwargs["hardness_basis"] = case["hardness_basis"]
+    kwargs["spots"] = SpotCounts(mean=float(case["spots_mean"]))
     return kwargs
 
 

@@ -67,6 +67,7 @@ CASE_KEYS: dict[str, Key] = {
     "mu": Key(_NUMBER, 0.85, False, "eq. 7 coefficient μ"),
     "lorenz": Key(_NUMBER, 2.54e-8, False, "Lorenz number L, V²/K² (eq. 6)"),
     "theta0_k": Key(_NUMBER, 293.15, False, "bulk temperature θ0, K"),
+    "spots_mean": Key(_NUMBER, 11.5, False, "mean of the a-spot count n ~ N(mean, 1) in [3, 20] (eq. 15)"),
     "force_std_n": Key(_NUMBER, None, False, "kernel consistency: rescale the force about its mean to this σ, N"),
     "repetitions": Key((int,), 20, False, "Monte Carlo repetitions"),
     "seed": Key((int,), 1, False, "random seed"),
@@ -94,7 +95,7 @@ def _check_type(path: str, value, key: Key) -> None:
 
 def _check_range(path: str, name: str, value) -> None:
     positive = ("speed_kmh", "irregularity_wavelength_m", "force_std_n", "repetitions", "location_bins")
-    non_negative = ("seed", "wind_seed", "pantograph", "min_arc_s", "hardness_pa", "rho_strip_ohm_m", "rho_wire_ohm_m", "boiling_k", "mu", "lorenz", "theta0_k")
+    non_negative = ("seed", "wind_seed", "pantograph", "min_arc_s", "hardness_pa", "rho_strip_ohm_m", "rho_wire_ohm_m", "boiling_k", "mu", "lorenz", "theta0_k", "spots_mean")
     if name in positive and not value > 0:
         raise ConfigError(f"{path} = {value!r}: allowed (0, inf)")
     if name in non_negative and value < 0:
