@@ -146,7 +146,7 @@ def chain_saltelli(n: int, directory: Path, places=("local", "dask")) -> dict:
     timings, tables = {}, {}
     for where in places:
         out = directory / where
-        out.mkdir(parents=True)
+        out.mkdir(parents=True, exist_ok=True)
         start = time.perf_counter()
         if where == "local":
             tables[where] = run_study(study, out=out, workers=2)
