@@ -64,6 +64,31 @@ def scaling_wall(cases: list[dict], workers: int) -> tuple[pl.DataFrame, float]:
         return table, time.perf_counter() - start
 
 
+def chain_scaling(n_cases: int) -> dict:
+    """Cases of the chain, each with its own dynamics run (a [vary] over the speed, quick
+    numerics), with workers = 1 and 2 in fresh directories: cases per hour and their ratio."""
+    from pcspark.study import run_study
+
+    study = {
+        "base": {"catenary": "en50318_2002", "dynamics_overrides": CHAIN_NUMERICS, "repetitions": 20, "seed": 1},
+        "vary": {"speed_kmh": [250.0 + 5.0 * i for i in range(n_cases)]},
+    }
+    walls, tables = {}, {}
+    for workers in (1, 2):
+        with tempfile.TemporaryDirectory() as tmp:
+            start = time.perf_counter()
+            tables[workers] = run_study(study, out=Path(tmp), workers=workers)
+            walls[workers] = time.perf_counter() - start
+    drop = [c for c in tables[1].columns if c.endswith("wall_s")]
+    return {
+        "cases": n_cases,
+        "mean_dynamics_s": float(tables[1]["dynamics_wall_s"].mean()),
+        "cases_per_hour": {w: n_cases / walls[w] * 3600 for w in walls},
+        "ratio_2_over_1": walls[1] / walls[2],
+        "same_table": tables[1].drop(drop).equals(tables[2].drop(drop)),
+    }
+
+
 def plain_pool_wall(cases: list[dict], workers: int) -> float:
     """The same cases on a bare ProcessPoolExecutor (spawned, no store): what the machine gives."""
     import multiprocessing
@@ -172,6 +197,7 @@ def main() -> None:
     parser.add_argument("--case-s", type=float, default=0.5, help="wall time of one scaling case (s)")
     parser.add_argument("--spark-cases", type=int, default=10_000)
     parser.add_argument("--skip-scaling", action="store_true")
+    parser.add_argument("--chain-scaling", type=int, metavar="N", help="also N chain cases (one dynamics run each) with 1 and 2 workers")
     parser.add_argument("--chain", type=int, metavar="N", help="also the Saltelli study of the chain with n = N (a power of two)")
     parser.add_argument("--chain-local-only", action="store_true", help="the chain study locally only (no Dask run)")
     parser.add_argument("--chain-dir", type=Path, help="where the chain study goes (default: a temporary directory)")
@@ -198,6 +224,8 @@ def main() -> None:
             "ratio_bare_pool_2_over_1": walls[1] / bare,
             "same_table": same,
         }
+    if args.chain_scaling:
+        out["chain_scaling"] = chain_scaling(args.chain_scaling)
     out["spark_only"] = spark_only(args.spark_cases, None)
     if args.chain:
         directory = args.chain_dir or Path(tempfile.mkdtemp(prefix="pcspark_chain_saltelli_"))
@@ -217,6 +245,12 @@ def main() -> None:
         print(f"  ratio 2/1 = {s['ratio_2_over_1']:.2f} with the start-up, {s['ratio_2_over_1_after_start_up']:.2f} after it "
               f"(the steady rate of a long study; target ≥ 1.7); same table: {s['same_table']}")
         print(f"  a bare 2-process pool on the same cases (no store): ratio {s['ratio_bare_pool_2_over_1']:.2f} — what the machine gave")
+    if "chain_scaling" in out:
+        s = out["chain_scaling"]
+        print(f"chain scaling: {s['cases']} cases, one dynamics run each ({s['mean_dynamics_s']:.1f} s on one worker)")
+        for w, rate in s["cases_per_hour"].items():
+            print(f"  workers = {w}: {rate:8.0f} cases/hour")
+        print(f"  ratio 2/1 = {s['ratio_2_over_1']:.2f} (target ≥ 1.7); same table: {s['same_table']}")
     p = out["spark_only"]
     print(
         f"spark-only: {p['cases']} cases in {p['wall_s']:.1f} s on {p['workers']} workers "
