@@ -15,17 +15,20 @@ _SHOWN = ("std_n", "std_unfiltered_n", "eta", "eta_ci_low", "eta_ci_high", "arcs
 
 
 class _Bar:
-    """A click progress bar fed by ``progress(done, total)`` callbacks."""
+    """A click progress bar (cases finished, failed, time left) fed by ``Study.run``'s
+    ``progress(done, total, failed)`` callbacks."""
 
     def __init__(self, label: str):
         self.label, self.bar, self.done = label, None, 0
 
-    def __call__(self, done: int, total: int, *_) -> None:
+    def __call__(self, done: int, total: int, failed: int = 0) -> None:
         if self.bar is None:
-            self.bar = click.progressbar(length=total, label=self.label, file=click.get_text_stream("stderr"), show_pos=True)
+            self.bar = click.progressbar(length=total, label=self.label, file=click.get_text_stream("stderr"), show_pos=True, show_eta=True)
             self.bar.__enter__()
-        self.bar.update(done - self.done)
-        self.done = done
+        if failed:
+            self.bar.label = f"{self.label} ({failed} failed)"
+        self.bar.update(done + failed - self.done)
+        self.done = done + failed
 
     def close(self) -> None:
         if self.bar is not None:
