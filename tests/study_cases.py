@@ -40,6 +40,11 @@ def linear(case: dict) -> dict:
     return {"eta": 2.0 * case["a"] + 0.5 * case["b"]}
 
 
+def linear_a(case: dict) -> dict:
+    """y = 2a (a store with fewer case keys than the study's)."""
+    return {"y": 2.0 * case["a"]}
+
+
 def drive(cases_n: int, store: str, workers: int) -> None:
     """The driver of the SIGKILL test: a study of `cases_n` cases of :func:`smooth`."""
     from pcspark.study import Study

@@ -120,3 +120,11 @@ def test_a_plan_kept_elsewhere_is_named_with_plan(ishigami_dir, tmp_path):
     out = CliRunner().invoke(main, ["sensitivity", str(tmp_path), "--plan", str(ishigami_dir / "plan.json"), "--json"])
     assert out.exit_code == 0, out.output
     assert json.loads(out.output) == analyse(ishigami_dir)
+
+
+def test_without_a_plan_the_inputs_are_the_case_keys_of_every_store(tmp_path):
+    """A chain study keeps its dynamics runs in a store of their own, with fewer keys."""
+    cases = [{"a": a, "b": b} for a in (0.0, 0.5, 1.0) for b in (0.0, 1.0)]
+    Study(cases, study_cases.linear, tmp_path / "study.jsonl").run(workers=1, results=tmp_path / "results.parquet")
+    Study([{"a": a} for a in (0.0, 0.5, 1.0)], study_cases.linear_a, tmp_path / "a_first.jsonl").run(workers=1)
+    assert [p["name"] for p in analyse(tmp_path)["parameters"]] == ["a", "b"]

@@ -134,17 +134,26 @@ def _salib_indices(record: dict, y: np.ndarray, entries: dict, seed: int) -> Non
 
 
 def _varied_parameters(directory: Path, table: pl.DataFrame, output: str) -> list[str]:
-    """Inputs of a study without a plan: the case keys in its store that take more than one value."""
+    """Inputs of a study without a plan: the case keys of its stores (the union over them: a
+    chain study keeps its dynamics runs in a store of their own) that take more than one value."""
+    keys: set[str] = set()
     for store in sorted(directory.glob("*.jsonl")):
-        with store.open("rb") as fh:
-            for raw in fh:
-                try:
-                    case = json.loads(raw).get("case")
-                except (ValueError, AttributeError):
-                    continue
-                if isinstance(case, dict):
-                    return [k for k in sorted(case) if k in table.columns and k != output and table[k].n_unique() > 1]
-    raise ConfigError(f"{directory}: no plan.json and no case store; name the parameters (--parameters a,b)")
+        keys |= _first_case_keys(store)
+    if not keys:
+        raise ConfigError(f"{directory}: no plan.json and no case store; name the parameters (--parameters a,b)")
+    return [k for k in sorted(keys) if k in table.columns and k != output and table[k].n_unique() > 1]
+
+
+def _first_case_keys(store: Path) -> set[str]:
+    with store.open("rb") as fh:
+        for raw in fh:
+            try:
+                case = json.loads(raw).get("case")
+            except (ValueError, AttributeError):
+                continue
+            if isinstance(case, dict):
+                return set(case)
+    return set()
 
 
 def figure(result: dict):
