@@ -111,8 +111,10 @@ class _Parameter:
         if self.kind == "choice":
             index = np.minimum((u * len(self.values)).astype(int), len(self.values) - 1)
             return [self.values[i] for i in index]
-        from scipy import stats
-
+        try:
+            from scipy import stats
+        except ImportError:
+            raise ConfigError(f"{self.path}: a {self.kind} distribution needs scipy: pip install 'pcspark[uq]'") from None
         a = self.args
         if self.kind == "uniform":
             values = stats.uniform.ppf(u, loc=a["low"], scale=a["high"] - a["low"])
