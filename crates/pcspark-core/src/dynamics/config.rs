@@ -4,6 +4,7 @@
 //! offending key with its path. [`Config::validate`] checks every number before anything is
 //! built, so a bad file fails before any time stepping. SI units, named in the field names.
 
+use super::wind_config::WindConfig;
 use crate::check;
 use crate::error::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -29,6 +30,9 @@ pub struct Config {
     /// Contact-wire irregularity (eq. 17) and measured height profile.
     #[serde(default)]
     pub irregularity: IrregularityConfig,
+    /// Wind on the catenary (issue 7; absent: calm air).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind: Option<WindConfig>,
 }
 
 /// One wire (contact or messenger): tension and section properties.
@@ -133,6 +137,15 @@ pub struct PantographConfig {
     /// Aerodynamic uplift coefficient: F = static + coeff·v², v in km/h, N·h²/km².
     #[serde(default)]
     pub aero_uplift_n_h2_km2: f64,
+    /// Working width of the collector head, m: a run warns when the contact point's lateral
+    /// position leaves ±half of it (dewirement risk). Default 1.2 m [chosen: the conducting range
+    /// of a 1 600 mm head, EN 50367].
+    #[serde(default = "default_working_width")]
+    pub working_width_m: f64,
+}
+
+fn default_working_width() -> f64 {
+    1.2
 }
 
 /// Penalty contact.
@@ -257,7 +270,11 @@ impl Config {
         check::positive("contact.stiffness_n_m", self.contact.stiffness_n_m, "N/m")?;
         self.validate_train()?;
         self.validate_simulation()?;
-        self.irregularity.validate()
+        self.irregularity.validate()?;
+        if let Some(w) = &self.wind {
+            w.validate(&self.catenary)?;
+        }
+        Ok(())
     }
 
     fn validate_train(&self) -> Result<()> {
@@ -530,6 +547,13 @@ impl PantographConfig {
             "pantograph.aero_uplift_n_h2_km2",
             self.aero_uplift_n_h2_km2,
             "N*h^2/km^2",
+        )?;
+        check::within(
+            "pantograph.working_width_m",
+            self.working_width_m,
+            0.01,
+            5.0,
+            "m",
         )?;
         Ok(())
     }

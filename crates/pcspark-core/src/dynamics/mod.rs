@@ -6,8 +6,10 @@
 //! Modules, one per concept: [`config`] (TOML data), [`element`] (cable, dropper, bending),
 //! [`structure`] (FE assembly), [`catenary`] (mesh, shape-finding), [`statics`] (Newton statics,
 //! elasticity), [`pantograph`] (eq. 11), [`contact`], [`irregularity`] (eq. 17),
-//! [`integrator`] (Newmark), [`simulate`] (one run), [`filter`] and [`en50318`] (statistics).
+//! [`integrator`] (Newmark), [`simulate`] (one run), [`filter`] and [`en50318`] (statistics), [`wind_config`] and [`aero`] (wind on the wires,
+//! issue 7).
 
+pub mod aero;
 pub mod catenary;
 pub mod config;
 pub mod contact;
@@ -21,6 +23,7 @@ pub mod simulate;
 pub mod sparse;
 pub mod statics;
 pub mod structure;
+pub mod wind_config;
 
 pub use config::Config;
 pub use simulate::{Model, Run, RunOutput, simulate};

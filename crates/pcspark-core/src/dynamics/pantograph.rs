@@ -113,6 +113,7 @@ mod tests {
             damping_n_s_m: vec![10.0, 90.0],
             static_uplift_n: 120.0,
             aero_uplift_n_h2_km2: 0.0,
+            working_width_m: 1.2,
         };
         let p = Pantograph::new(&cfg, 120.0, 0.0, 0);
         // A downward 1 N on the head moves it by 1/k1 + 1/k2.

@@ -2,6 +2,7 @@
 //! matrices and the one factorisation of K_eff) and the stepping [`Run`] that records the
 //! contact force of every pantograph, support uplifts and dropper slackening.
 
+use super::aero::AeroLoad;
 use super::catenary::Catenary;
 use super::config::Config;
 use super::contact::{ActiveContact, ContactNewton, penalty_force_n};
@@ -40,6 +41,11 @@ pub struct Model {
     head_z0_m: Vec<f64>,
     /// Catenary displacements of the initial state: static equilibrium under the heads.
     u_start: Vec<f64>,
+    /// Wind load on the wires (issue 7; `None` in calm air).
+    pub aero: Option<AeroLoad>,
+    /// Contact-wire nodes whose lateral and vertical displacements are recorded: the supports
+    /// and mid-spans of the evaluation window.
+    pub monitor_nodes: Vec<usize>,
 }
 
 impl Model {
@@ -82,7 +88,24 @@ impl Model {
         let k_eff = system_matrices(&catenary, &pantographs, &mass_kg, &fixed, config, newmark)?;
         let zero = vec![0.0; n_cat];
         let reference_blocks = catenary.structure.tangent_blocks(&zero);
-        let (u_start, head_z0_m) = pressed_start(config, &catenary, &pantographs, uplift)?;
+        let aero = match &config.wind {
+            Some(w) => AeroLoad::for_catenary(
+                &catenary,
+                w,
+                config.catenary.spans as f64 * config.catenary.span_length_m,
+                run_duration_s(config, speed_m_s),
+            )?,
+            None => None,
+        };
+        let wind_load = aero.as_ref().map(|a| a.mean_load_n(n_cat));
+        let (u_start, head_z0_m) = pressed_start(
+            config,
+            &catenary,
+            &pantographs,
+            uplift,
+            wind_load.as_deref(),
+        )?;
+        let monitor_nodes = monitor_nodes(config, &catenary);
         let free = (0..dofs).filter(|&i| !fixed[i]).collect();
         Ok(Model {
             config: config.clone(),
@@ -98,6 +121,8 @@ impl Model {
             newmark,
             head_z0_m,
             u_start,
+            aero,
+            monitor_nodes,
         })
     }
 
@@ -118,9 +143,16 @@ impl Model {
 
     /// Duration of the run, s.
     pub fn duration_s(&self) -> f64 {
-        let (start, end) = self.config.travel_m();
-        let last = self.pantographs.last().map_or(0.0, |p| p.offset_m);
-        (end - (start - last)) / self.speed_m_s
+        run_duration_s(&self.config, self.speed_m_s)
+    }
+
+    /// Lateral position of the contact wire under pantograph `p` at time `t_s` for state `u`, m.
+    pub fn contact_lateral_m(&self, u: &[f64], p: usize, t_s: f64) -> f64 {
+        let (_, nodes, w) = self.catenary.contact_point(u, self.pantograph_x_m(p, t_s));
+        let s = &self.catenary.structure;
+        (0..2)
+            .map(|k| w[k] * (s.coords[nodes[k]][1] + u[3 * nodes[k] + 1]))
+            .sum()
     }
 
     /// Contact force of every pantograph for state `u` at time `t_s` into `forces`; when `out`
@@ -191,6 +223,9 @@ impl Model {
             p.add_chain_force(&p.damping_n_s_m, &st.v, r);
         }
         self.contact(&st.u, t_s, forces, Some((r, -1.0)), active);
+        if let Some(aero) = &self.aero {
+            aero.add_forces(Some(&st.v[..n_cat]), t_s, true, -1.0, &mut r[..n_cat]);
+        }
         for (ri, &f) in r.iter_mut().zip(&self.fixed) {
             if f {
                 *ri = 0.0;
@@ -200,19 +235,52 @@ impl Model {
     }
 }
 
+/// Duration of a run of `config` at `speed_m_s`: until the trailing pantograph reaches the end.
+fn run_duration_s(config: &Config, speed_m_s: f64) -> f64 {
+    let (start, end) = config.travel_m();
+    let last = config.train.pantograph_offsets_m.last().map_or(0.0, |&o| o);
+    (end - (start - last)) / speed_m_s
+}
+
+/// Contact-wire nodes nearest to the supports and mid-spans of the evaluation window.
+fn monitor_nodes(config: &Config, catenary: &Catenary) -> Vec<usize> {
+    let (first, spans) = (
+        config.simulation.evaluation_first_span,
+        config.simulation.evaluation_spans,
+    );
+    let l = config.catenary.span_length_m;
+    let s = &catenary.structure;
+    (0..=2 * spans)
+        .map(|k| (first as f64 + 0.5 * k as f64) * l)
+        .map(|x| {
+            *catenary
+                .contact_nodes
+                .iter()
+                .min_by(|&&a, &&b| {
+                    (s.coords[a][0] - x)
+                        .abs()
+                        .total_cmp(&(s.coords[b][0] - x).abs())
+                })
+                .expect("a wire has nodes")
+        })
+        .collect()
+}
+
 /// Initial state: the catenary in static equilibrium under the uplift of every pantograph at
-/// its start position (nonlinear static solve), so that the run starts without an impulsive
-/// load; each head at the pressed wire height plus the penetration F/k_s.
+/// its start position and the mean wind load `wind_n` (nonlinear static solve from the calm
+/// shape-found state, droppers keeping their calm lengths), so that the run starts without an
+/// impulsive load; each head at the pressed wire height plus the penetration F/k_s.
 fn pressed_start(
     config: &Config,
     catenary: &Catenary,
     pantographs: &[Pantograph],
     uplift: f64,
+    wind_n: Option<&[f64]>,
 ) -> Result<(Vec<f64>, Vec<f64>)> {
     let s = &catenary.structure;
     let (start, _) = config.travel_m();
     let zero = vec![0.0; s.dofs()];
-    let mut extra = vec![0.0; s.dofs()];
+    let mut extra = wind_n.map_or_else(|| vec![0.0; s.dofs()], <[f64]>::to_vec);
     for p in pantographs {
         let (_, nodes, w) = catenary.contact_point(&zero, start - p.offset_m);
         for k in 0..2 {
@@ -321,6 +389,14 @@ pub struct RunOutput {
     pub dropper_force_range_n: Vec<[f64; 2]>,
     /// Modified-Newton iterations of each step.
     pub iterations: Vec<u32>,
+    /// Per pantograph: lateral position of the contact point (stagger plus blow-off), m.
+    pub contact_lateral_m: Vec<Vec<f64>>,
+    /// Along-track position of each monitored contact-wire node ([`Model::monitor_nodes`]), m.
+    pub monitor_x_m: Vec<f64>,
+    /// Per monitored node: lateral displacement from the calm static state, m.
+    pub monitor_lateral_m: Vec<Vec<f64>>,
+    /// Per monitored node: vertical displacement from the calm static state, m.
+    pub monitor_vertical_m: Vec<Vec<f64>>,
 }
 
 /// A run in progress: the model, the state, the scratch and the records.
@@ -363,6 +439,14 @@ impl<'m> Run<'m> {
             head_displacement_m: vec![Vec::new(); model.pantographs.len()],
             frame_displacement_m: vec![Vec::new(); model.pantographs.len()],
             dropper_force_range_n: c.droppers.iter().map(|d| [d.force_n, d.force_n]).collect(),
+            contact_lateral_m: vec![Vec::new(); model.pantographs.len()],
+            monitor_x_m: model
+                .monitor_nodes
+                .iter()
+                .map(|&n| c.structure.coords[n][0])
+                .collect(),
+            monitor_lateral_m: vec![Vec::new(); model.monitor_nodes.len()],
+            monitor_vertical_m: vec![Vec::new(); model.monitor_nodes.len()],
             ..Default::default()
         };
         let contact_newton = ContactNewton::new(model.pantographs.len());
@@ -477,6 +561,11 @@ impl<'m> Run<'m> {
             out.contact_force_n[p].push(self.forces[p]);
             out.head_displacement_m[p].push(self.state.u[panto.head_dof()]);
             out.frame_displacement_m[p].push(self.state.u[panto.first_dof + panto.levels() - 1]);
+            out.contact_lateral_m[p].push(m.contact_lateral_m(&self.state.u, p, t));
+        }
+        for (k, &n) in m.monitor_nodes.iter().enumerate() {
+            out.monitor_lateral_m[k].push(self.state.u[3 * n + 1]);
+            out.monitor_vertical_m[k].push(self.state.u[3 * n + 2]);
         }
         for (k, sup) in m.catenary.supports.iter().enumerate() {
             out.support_uplift_m[k].push(self.state.u[3 * sup.node + 2]);

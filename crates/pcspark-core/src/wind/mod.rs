@@ -18,6 +18,8 @@
 //! the caller gives coefficients: the CFD coefficients of the grooved contact wire used by
 //! Song et al. are not available to us.
 
+pub mod grid;
+
 use crate::check;
 use crate::error::{Error, Result};
 use crate::random::Stream;

@@ -1,0 +1,259 @@
+//! Quasi-steady buffeting of the contact and messenger wire (issue 7; Song et al., VSD 2016):
+//! per unit length
+//!
+//!   F = ½ ρ D |V_r| (C_D(α) V_r + C_L(α) V_r⊥),  V_r = V_wind − V_wire,  α = atan2(V_r,z, V_r,y),
+//!
+//! in the lateral–vertical plane (the along-track component of the flow does not load a wire
+//! along x), V_r⊥ the relative flow turned by +90°. V_wind = (U + r(t)·u) e_a + r(t)·w e_n with
+//! e_a = (cos θ_A, sin θ_A) the mean wind direction, e_n = (−sin θ_A, cos θ_A), u and w the
+//! turbulent field at the node and r(t) the fade-in ramp. Because the wire velocity is in V_r,
+//! the aerodynamic damping is in the model: for C_L = 0 and constant C_D its linearisation is
+//! ρ U D C_D per unit length along the wind and ½ ρ U D C_D across it. Each node carries the
+//! load of half of each adjacent element (the lumping of the wire masses).
+
+use super::catenary::Catenary;
+use super::structure::Structure;
+use super::wind_config::{Turbulence, WindConfig, WireAeroConfig};
+use crate::error::Result;
+use crate::wind::grid::{GridField, GridPoint};
+
+/// A coefficient over the angle of attack, linear between rows, constant beyond the ends.
+#[derive(Debug, Clone, PartialEq)]
+struct Table {
+    angle_rad: Vec<f64>,
+    value: Vec<f64>,
+}
+
+impl Table {
+    fn new(rows: &[[f64; 2]]) -> Table {
+        Table {
+            angle_rad: rows.iter().map(|r| r[0].to_radians()).collect(),
+            value: rows.iter().map(|r| r[1]).collect(),
+        }
+    }
+
+    fn constant(&self) -> bool {
+        self.value.len() == 1
+    }
+
+    fn at(&self, alpha_rad: f64) -> f64 {
+        let k = self.angle_rad.partition_point(|&a| a <= alpha_rad);
+        if k == 0 {
+            return self.value[0];
+        }
+        if k == self.value.len() {
+            return self.value[k - 1];
+        }
+        let (a0, a1) = (self.angle_rad[k - 1], self.angle_rad[k]);
+        let t = (alpha_rad - a0) / (a1 - a0);
+        self.value[k - 1] + t * (self.value[k] - self.value[k - 1])
+    }
+}
+
+/// One wire's aerodynamics.
+#[derive(Debug, Clone, PartialEq)]
+struct Wire {
+    /// ½ρD, kg/m².
+    half_rho_d: f64,
+    drag: Table,
+    lift: Table,
+}
+
+impl Wire {
+    /// Force per unit length (lateral, vertical) for the relative flow `(vy, vz)`, N/m.
+    #[inline]
+    fn force_n_m(&self, vy: f64, vz: f64) -> (f64, f64) {
+        let speed = vy.hypot(vz);
+        let (cd, cl) = if self.drag.constant() && self.lift.constant() {
+            (self.drag.value[0], self.lift.value[0])
+        } else {
+            let alpha = vz.atan2(vy);
+            (self.drag.at(alpha), self.lift.at(alpha))
+        };
+        let q = self.half_rho_d * speed;
+        (q * (cd * vy - cl * vz), q * (cd * vz + cl * vy))
+    }
+}
+
+/// A loaded wire node.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Node {
+    node: usize,
+    wire: usize,
+    length_m: f64,
+    grid: GridPoint,
+}
+
+/// The wind load on the wires of a structure.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AeroLoad {
+    nodes: Vec<Node>,
+    wires: Vec<Wire>,
+    /// Mean wind speed U at the wires, m/s.
+    pub speed_m_s: f64,
+    along: [f64; 2],
+    normal: [f64; 2],
+    ramp_s: f64,
+    /// The turbulent field (`None` for steady wind).
+    pub field: Option<GridField>,
+}
+
+impl AeroLoad {
+    /// The load of `config` on the wires `(nodes in along-track order, data)` of `s`, with the
+    /// field generated for `duration_s`; `None` when the wind is off (speed 0).
+    pub fn new(
+        s: &Structure,
+        wires: &[(&[usize], &WireAeroConfig)],
+        config: &WindConfig,
+        length_m: f64,
+        duration_s: f64,
+    ) -> Result<Option<AeroLoad>> {
+        if !config.active() {
+            return Ok(None);
+        }
+        let conditions = config.conditions();
+        let field = match config.turbulence {
+            Turbulence::None => None,
+            Turbulence::Kaimal => {
+                let sampling = config.sampling_for(length_m, duration_s);
+                Some(GridField::generate(&conditions, &sampling)?)
+            }
+        };
+        let mut nodes = Vec::new();
+        for (w, (wire_nodes, _)) in wires.iter().enumerate() {
+            for (k, &node) in wire_nodes.iter().enumerate() {
+                let x = |i: usize| s.coords[wire_nodes[i]][0];
+                let left = if k > 0 { x(k) - x(k - 1) } else { 0.0 };
+                let right = if k + 1 < wire_nodes.len() {
+                    x(k + 1) - x(k)
+                } else {
+                    0.0
+                };
+                let grid = field.as_ref().map_or(
+                    GridPoint {
+                        index: 0,
+                        weight: 0.0,
+                    },
+                    |f| f.locate(x(k)),
+                );
+                nodes.push(Node {
+                    node,
+                    wire: w,
+                    length_m: 0.5 * (left + right),
+                    grid,
+                });
+            }
+        }
+        let (sin, cos) = conditions.attack_angle_rad.sin_cos();
+        Ok(Some(AeroLoad {
+            nodes,
+            wires: wires
+                .iter()
+                .map(|(_, a)| Wire {
+                    half_rho_d: 0.5 * config.air_density_kg_m3 * a.diameter_m,
+                    drag: Table::new(&a.drag_coefficients),
+                    lift: Table::new(&a.lift_coefficients),
+                })
+                .collect(),
+            speed_m_s: conditions.mean_speed_m_s,
+            along: [cos, sin],
+            normal: [-sin, cos],
+            ramp_s: config.fluctuation_ramp_s,
+            field,
+        }))
+    }
+
+    /// The load on both wires of a catenary.
+    pub fn for_catenary(
+        c: &Catenary,
+        config: &WindConfig,
+        length_m: f64,
+        duration_s: f64,
+    ) -> Result<Option<AeroLoad>> {
+        AeroLoad::new(
+            &c.structure,
+            &[
+                (&c.contact_nodes, &config.contact_wire),
+                (&c.messenger_nodes, &config.messenger_wire),
+            ],
+            config,
+            length_m,
+            duration_s,
+        )
+    }
+
+    /// Fade-in factor of the fluctuations at `t_s`.
+    fn ramp(&self, t_s: f64) -> f64 {
+        if t_s >= self.ramp_s {
+            1.0
+        } else {
+            0.5 * (1.0 - (std::f64::consts::PI * t_s / self.ramp_s).cos())
+        }
+    }
+
+    /// Add `scale` × the nodal wind forces at time `t_s` for the nodal velocities `v` into `out`
+    /// (`v = None`: wire at rest). `turbulent = false` gives the mean-wind load.
+    pub fn add_forces(
+        &self,
+        v: Option<&[f64]>,
+        t_s: f64,
+        turbulent: bool,
+        scale: f64,
+        out: &mut [f64],
+    ) {
+        let field = self.field.as_ref().filter(|_| turbulent);
+        let time = field.map(|f| f.time_weight(t_s));
+        let r = self.ramp(t_s);
+        for n in &self.nodes {
+            let (mut gy, mut gz) = (0.0, 0.0);
+            if let (Some(f), Some(tw)) = (field, time) {
+                let (u, w) = f.velocity_m_s(n.grid, tw);
+                gy = r * (u * self.along[0] + w * self.normal[0]);
+                gz = r * (u * self.along[1] + w * self.normal[1]);
+            }
+            let (dy, dz) = (3 * n.node + 1, 3 * n.node + 2);
+            let (wy, wz) = v.map_or((0.0, 0.0), |v| (v[dy], v[dz]));
+            let vy = self.speed_m_s * self.along[0] + gy - wy;
+            let vz = self.speed_m_s * self.along[1] + gz - wz;
+            let (fy, fz) = self.wires[n.wire].force_n_m(vy, vz);
+            out[dy] += scale * fy * n.length_m;
+            out[dz] += scale * fz * n.length_m;
+        }
+    }
+
+    /// The nodal mean-wind load (wire at rest, no turbulence), N per degree of freedom.
+    pub fn mean_load_n(&self, dofs: usize) -> Vec<f64> {
+        let mut out = vec![0.0; dofs];
+        self.add_forces(None, 0.0, false, 1.0, &mut out);
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tables_interpolate_and_clamp() {
+        let t = Table::new(&[[-10.0, 1.0], [0.0, 1.2], [10.0, 0.8]]);
+        assert_eq!(t.at(-1.0), 1.0);
+        assert_eq!(t.at(1.0), 0.8);
+        assert!((t.at(5f64.to_radians()) - 1.0).abs() < 1e-12);
+        assert!((t.at(-5f64.to_radians()) - 1.1).abs() < 1e-12);
+    }
+
+    /// Drag along the relative flow, lift turned by +90°: magnitude ½ρD|V|²·√(C_D² + C_L²).
+    #[test]
+    fn force_is_drag_along_and_lift_across_the_relative_flow() {
+        let w = Wire {
+            half_rho_d: 0.5 * 1.225 * 0.014,
+            drag: Table::new(&[[0.0, 1.2]]),
+            lift: Table::new(&[[0.0, -0.3]]),
+        };
+        let (vy, vz) = (18.0, 6.0);
+        let (fy, fz) = w.force_n_m(vy, vz);
+        let q = 0.5 * 1.225 * 0.014 * (vy * vy + vz * vz);
+        assert!((fy * vy + fz * vz - 1.2 * q * vy.hypot(vz)).abs() < 1e-9);
+        assert!((-fy * vz + fz * vy + 0.3 * q * vy.hypot(vz)).abs() < 1e-9);
+    }
+}
