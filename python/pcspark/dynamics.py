@@ -19,6 +19,7 @@ import polars as pl
 
 from . import _core
 from .errors import ConfigError
+from .wind import WindResult, wind_result
 
 try:
     import tomllib
@@ -141,6 +142,9 @@ class DynamicsResult:
     steps: pl.DataFrame
     stats: list[dict[str, float]]
     info: dict = field(default_factory=dict)
+    #: Wind outputs (issue 7): blow-off of the contact wire, lateral contact position, warnings;
+    #: ``None`` in calm air.
+    wind: WindResult | None = None
 
     def pantograph_label(self, p: int) -> str:
         """``leading``/``trailing`` for two pantographs, ``single`` for one, else the index."""
@@ -179,7 +183,8 @@ def _result(raw: dict, wall_s: float | None) -> DynamicsResult:
     info = dict(raw["info"])
     if wall_s is not None:
         info["wall_s"] = wall_s
-    return DynamicsResult(contact, supports, droppers, steps, [dict(s) for s in raw["stats"]], info)
+    wind = wind_result(raw["wind"], t, raw["position_m"], raw["info"]["window_m"]) if "wind" in raw else None
+    return DynamicsResult(contact, supports, droppers, steps, [dict(s) for s in raw["stats"]], info, wind)
 
 
 def simulate(

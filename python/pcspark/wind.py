@@ -8,7 +8,8 @@ drag and lift.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+import warnings
+from dataclasses import dataclass, field
 
 import numpy as np
 import polars as pl
@@ -123,4 +124,103 @@ def buffeting_force(
     )
 
 
-__all__ = ["WindConditions", "WindField", "TABLE_4", "wind_field", "spectra", "buffeting_force"]
+def wind_overrides(condition: str | WindConditions, *, seed: int = 0, **kw) -> dict:
+    """The ``{"wind": {...}}`` overrides of :func:`pcspark.simulate` for a Table 4 condition
+    (``"W3"``) or any :class:`WindConditions`; ``kw`` adds or replaces keys of the ``[wind]`` table
+    (e.g. ``point_spacing_m=2.0``, ``turbulence="none"``, ``contact_wire={"diameter_m": 0.0139}``)."""
+    if isinstance(condition, str):
+        try:
+            condition = TABLE_4[condition.upper()]
+        except KeyError:
+            raise ParameterError(
+                f"wind condition '{condition}' is unknown: allowed {', '.join(TABLE_4)} (paper Table 4)"
+            ) from None
+    if not isinstance(condition, WindConditions):
+        raise TypeError(f"condition must be a Table 4 name or WindConditions, not {type(condition).__name__}")
+    table = {
+        "speed_m_s": float(condition.speed_m_s),
+        "attack_angle_deg": float(condition.attack_angle_deg),
+        "height_m": float(condition.height_m),
+        "roughness_m": float(condition.roughness_m),
+        "coherence_decay": float(condition.coherence_decay),
+        "seed": int(seed),
+    }
+    table.update(kw)
+    return {"wind": table}
+
+
+@dataclass
+class WindResult:
+    """Wind outputs of a run.
+
+    ``contact_lateral``: time_s, pantograph, x_m, lateral_m (stagger plus blow-off of the contact
+    point on the head). ``displacements``: per monitored contact-wire point (supports and
+    mid-spans of the evaluation window) the mean and RMS (about the mean) of the lateral and
+    vertical displacement from the calm static state, over the time the leading pantograph is in
+    the evaluation window (the samples of the contact-force statistics).
+    ``warnings``: the contact point leaving the head's working width (dewirement risk).
+    """
+
+    contact_lateral: pl.DataFrame
+    displacements: pl.DataFrame
+    warnings: list[str] = field(default_factory=list)
+    info: dict = field(default_factory=dict)
+
+
+def wind_result(raw: dict, t_s: np.ndarray, position_m: list, window_m: tuple[float, float]) -> WindResult:
+    """Shape the core's wind outputs (see :class:`WindResult`); warns when the contact point
+    leaves ±working_width/2."""
+    lateral = raw["contact_lateral_m"]
+    contact = pl.concat(
+        [
+            pl.DataFrame(
+                {"time_s": t_s, "pantograph": np.full(t_s.size, p, dtype=np.int32), "x_m": position_m[p], "lateral_m": y}
+            )
+            for p, y in enumerate(lateral)
+        ]
+    )
+    xs = np.asarray(raw["monitor_x_m"])
+    # Monitored points alternate support, mid-span, support, ... along the window.
+    kind = ["support" if k % 2 == 0 else "mid-span" for k in range(xs.size)]
+    lead = np.asarray(position_m[0])
+    inside = (lead >= window_m[0]) & (lead <= window_m[1])
+    ys = np.asarray(raw["monitor_lateral_m"])[:, inside]
+    zs = np.asarray(raw["monitor_vertical_m"])[:, inside]
+    displacements = pl.DataFrame(
+        {
+            "x_m": xs,
+            "location": kind,
+            "mean_lateral_m": ys.mean(axis=1),
+            "rms_lateral_m": ys.std(axis=1),
+            "mean_vertical_m": zs.mean(axis=1),
+            "rms_vertical_m": zs.std(axis=1),
+            "max_abs_lateral_m": np.abs(ys).max(axis=1),
+        }
+    )
+    half = 0.5 * raw["working_width_m"]
+    messages = []
+    for p, y in enumerate(lateral):
+        worst = float(np.abs(y).max())
+        if worst > half:
+            k = int(np.abs(y).argmax())
+            messages.append(
+                f"pantograph {p}: contact point at {y[k]:+.3f} m lateral (x = {position_m[p][k]:.1f} m, "
+                f"t = {t_s[k]:.2f} s) leaves the head's working width ±{half:.3f} m: dewirement risk"
+            )
+    for m in messages:
+        warnings.warn(m, RuntimeWarning, stacklevel=3)
+    info = {k: v for k, v in raw.items() if not isinstance(v, (list, np.ndarray))}
+    return WindResult(contact, displacements, messages, info)
+
+
+__all__ = [
+    "WindConditions",
+    "WindField",
+    "WindResult",
+    "TABLE_4",
+    "wind_field",
+    "wind_overrides",
+    "wind_result",
+    "spectra",
+    "buffeting_force",
+]

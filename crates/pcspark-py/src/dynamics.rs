@@ -119,6 +119,22 @@ fn output_dict<'py>(
     d.set_item("support_uplift_m", vecs(out.support_uplift_m))?;
     d.set_item("slack_droppers", out.slack_droppers.into_pyarray(py))?;
     d.set_item("iterations", out.iterations.into_pyarray(py))?;
+    if let Some(aero) = &model.aero {
+        let w = PyDict::new(py);
+        w.set_item("speed_at_wires_m_s", aero.speed_m_s)?;
+        w.set_item("working_width_m", model.config.pantograph.working_width_m)?;
+        if let Some(f) = &aero.field {
+            w.set_item("field_points", f.points)?;
+            w.set_item("field_spacing_m", f.spacing_m)?;
+            w.set_item("field_dt_s", f.dt_s)?;
+            w.set_item("field_frequency_step_hz", f.frequency_step_hz)?;
+        }
+        w.set_item("contact_lateral_m", vecs(out.contact_lateral_m))?;
+        w.set_item("monitor_x_m", out.monitor_x_m.into_pyarray(py))?;
+        w.set_item("monitor_lateral_m", vecs(out.monitor_lateral_m))?;
+        w.set_item("monitor_vertical_m", vecs(out.monitor_vertical_m))?;
+        d.set_item("wind", w)?;
+    }
     Ok(d)
 }
 

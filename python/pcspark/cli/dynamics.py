@@ -53,10 +53,16 @@ def _print_stats(stats: dict, label: str) -> None:
 @click.option("--plot", "plot_dir", type=click.Path(file_okay=False), help="Write figures into this directory.")
 @click.option("--json", "as_json", is_flag=True, help="Print the statistics as JSON.")
 @click.option("--quiet", is_flag=True, help="No progress display.")
-def simulate_cmd(config, speed_kmh, out, plot_dir, as_json, quiet):
-    """Run the pantograph(s) of CONFIG (TOML) along its catenary at --speed-kmh."""
+@click.option("--wind", "wind_name", help="Paper Table 4 wind condition W1–W6 on the catenary.")
+@click.option("--wind-seed", type=int, default=None, help="Seed of the turbulent wind field (default 0).")
+@click.option("--wind-speed-m-s", type=float, help="Mean wind speed at the wires, m/s (any other condition).")
+@click.option("--wind-angle-deg", type=float, help="Wind attack angle above the horizontal, deg (with --wind-speed-m-s).")
+def simulate_cmd(config, speed_kmh, out, plot_dir, as_json, quiet, wind_name, wind_seed, wind_speed_m_s, wind_angle_deg):
+    """Run the pantograph(s) of CONFIG (TOML) along its catenary at --speed-kmh, optionally in
+    wind (--wind W3, or --wind-speed-m-s U --wind-angle-deg A)."""
     text = Path(config).read_text()
-    result = _dyn.simulate(text, speed_kmh, progress=None if quiet else _progress(Path(config).stem))
+    overrides = _wind_overrides(wind_name, wind_seed, wind_speed_m_s, wind_angle_deg)
+    result = _dyn.simulate(text, speed_kmh, overrides=overrides, progress=None if quiet else _progress(Path(config).stem))
     if out:
         result.contact.write_parquet(out)
         stem = str(Path(out).with_suffix(""))
@@ -71,8 +77,39 @@ def simulate_cmd(config, speed_kmh, out, plot_dir, as_json, quiet):
         click.echo(f"{info['dofs']} DOFs, dt = {info['dt_s']} s, {info['simulated_s']:.2f} s simulated in {info['wall_s']:.1f} s")
         for p, s in enumerate(result.stats):
             _print_stats(s, f"pantograph {result.pantograph_label(p)}")
+        if result.wind is not None:
+            _print_wind(result.wind)
     if plot_dir:
         _plots(result, text, Path(plot_dir), Path(config).stem + f"_{speed_kmh:g}", speed_kmh)
+
+
+def _wind_overrides(name, seed, speed_m_s, angle_deg):
+    """The ``[wind]`` overrides of the simulate flags (None: as the file says)."""
+    from .. import wind as _wind
+
+    if name is not None and (speed_m_s is not None or angle_deg is not None):
+        raise click.UsageError("give either --wind or --wind-speed-m-s/--wind-angle-deg, not both")
+    if angle_deg is not None and speed_m_s is None:
+        raise click.UsageError("--wind-angle-deg needs --wind-speed-m-s")
+    if name is not None:
+        condition = name
+    elif speed_m_s is not None:
+        condition = _wind.WindConditions(speed_m_s, angle_deg or 0.0)
+    else:
+        return {"wind": {"seed": seed}} if seed is not None else None
+    return _wind.wind_overrides(condition, seed=seed or 0)
+
+
+def _print_wind(w) -> None:
+    click.echo(f"wind: U = {w.info['speed_at_wires_m_s']:.1f} m/s at the wires; contact wire (from the calm state):")
+    for row in w.displacements.iter_rows(named=True):
+        click.echo(
+            f"  {row['location']:8s} x = {row['x_m']:7.1f} m  lateral mean {1e3 * row['mean_lateral_m']:7.1f} "
+            f"rms {1e3 * row['rms_lateral_m']:6.1f} mm  vertical mean {1e3 * row['mean_vertical_m']:7.1f} "
+            f"rms {1e3 * row['rms_vertical_m']:6.1f} mm"
+        )
+    for m in w.warnings:
+        click.echo(f"  warning: {m}")
 
 
 @main.command("static")
@@ -110,6 +147,8 @@ def _run_json(result, p: int, speed_kmh: float, ranges=None) -> dict:
         "dofs": info["dofs"],
         "dt_s": info["dt_s"],
     }
+    if result.wind is not None:
+        run["wind"] = {"displacements": result.wind.displacements.to_dicts(), "warnings": result.wind.warnings}
     if ranges is not None:
         run["ranges"] = {k: list(v) for k, v in ranges.items()}
         run["pass"] = _dyn.check_ranges(result.stats[p], ranges)
