@@ -14,10 +14,11 @@ import pcspark
 from pcspark.wind import wind_overrides
 
 
-def wall(config: str, speed: float, overrides) -> float:
+def wall(config: str, speed: float, overrides) -> tuple[float, float]:
+    """Wall time of one run (model, field, stepping, tables) and its mean iterations per step."""
     t0 = time.perf_counter()
-    pcspark.simulate(config, speed, overrides=overrides)
-    return time.perf_counter() - t0
+    r = pcspark.simulate(config, speed, overrides=overrides)
+    return time.perf_counter() - t0, float(r.steps["iterations"][1:].mean())
 
 
 def main() -> None:
@@ -31,10 +32,11 @@ def main() -> None:
     for _ in range(args.repeat):
         calm.append(wall(args.config, args.speed_kmh, None))
         windy.append(wall(args.config, args.speed_kmh, wind_overrides(args.condition)))
-    c, w = min(calm), min(windy)
+    (c, ic), (w, iw) = min(calm), min(windy)
     print(f"{args.config} at {args.speed_kmh:g} km/h: calm {c:.2f} s, {args.condition} {w:.2f} s (best of {args.repeat})")
-    print(f"calm runs {', '.join(f'{x:.2f}' for x in calm)} s; wind runs {', '.join(f'{x:.2f}' for x in windy)} s")
-    print(f"wind overhead: {100 * (w / c - 1):+.1f} % (target <= +30 %)")
+    print(f"calm runs {', '.join(f'{x[0]:.2f}' for x in calm)} s; wind runs {', '.join(f'{x[0]:.2f}' for x in windy)} s")
+    print(f"iterations per step: calm {ic:.3f}, wind {iw:.3f} (ratio {iw / ic:.3f})")
+    print(f"wind overhead: {100 * (w / c - 1):+.1f} % (target <= +30 %); per iteration {100 * (w / iw / (c / ic) - 1):+.1f} %")
 
 
 if __name__ == "__main__":

@@ -35,6 +35,7 @@ def row(name: str, result) -> dict:
         "min_n": s["min_n"],
         "contact_loss_pct": s["contact_loss_pct"],
         "wall_s": result.info["wall_s"],
+        "iterations_per_step": float(result.steps["iterations"][1:].mean()),
     }
     if result.wind is not None:
         d = result.wind.displacements

@@ -85,7 +85,6 @@ impl Model {
             gamma: config.simulation.newmark_gamma,
             dt_s: config.simulation.dt_s,
         };
-        let k_eff = system_matrices(&catenary, &pantographs, &mass_kg, &fixed, config, newmark)?;
         let zero = vec![0.0; n_cat];
         let reference_blocks = catenary.structure.tangent_blocks(&zero);
         let aero = match &config.wind {
@@ -104,6 +103,18 @@ impl Model {
             &pantographs,
             uplift,
             wind_load.as_deref(),
+        )?;
+        // In wind, K_eff takes the catenary's tangent at the mean-wind equilibrium (blown-off
+        // wires, partly unloaded droppers), which the iterations then stay close to.
+        let k_state = aero.as_ref().map(|_| u_start.as_slice());
+        let k_eff = system_matrices(
+            &catenary,
+            &pantographs,
+            &mass_kg,
+            &fixed,
+            config,
+            newmark,
+            k_state,
         )?;
         let monitor_nodes = monitor_nodes(config, &catenary);
         let free = (0..dofs).filter(|&i| !fixed[i]).collect();
@@ -329,8 +340,9 @@ fn check_time_step(config: &Config) -> Result<()> {
     Ok(())
 }
 
-/// K_eff = M/(β·Δt²) + γ/(β·Δt)·C + K₀ with C the Rayleigh damping α·M + β·K₀ of the catenary
-/// plus the pantograph dampers.
+/// K_eff = M/(β·Δt²) + γ/(β·Δt)·C + K_t with C the Rayleigh damping α·M + β·K₀ of the catenary
+/// plus the pantograph dampers; K_t = K₀ (the tangent at the static state) unless `k_state`
+/// gives the catenary displacements to take the tangent at.
 fn system_matrices(
     c: &Catenary,
     pantographs: &[Pantograph],
@@ -338,6 +350,7 @@ fn system_matrices(
     fixed: &[bool],
     config: &Config,
     nm: Newmark,
+    k_state: Option<&[f64]>,
 ) -> Result<SymMatrix> {
     let dofs = fixed.len();
     let s = &c.structure;
@@ -346,7 +359,10 @@ fn system_matrices(
         config.catenary.damping.beta_s,
     );
     let k_cat = s.tangent_triplets(&vec![0.0; s.dofs()]);
-    let mut k0 = k_cat.clone();
+    let mut k0 = match k_state {
+        Some(u) => s.tangent_triplets(u),
+        None => k_cat.clone(),
+    };
     let mut damp: Vec<(usize, usize, f64)> =
         k_cat.iter().map(|&(i, j, v)| (i, j, beta * v)).collect();
     damp.extend(
