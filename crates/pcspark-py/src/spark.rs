@@ -68,16 +68,17 @@ fn contact_resistance<'py>(
     force_n: PyReadonlyArray1<'py, f64>,
     n_spots: PyReadonlyArray1<'py, f64>,
     hardness_pa: PyReadonlyArray1<'py, f64>,
-    rho_sum_ohm_m: PyReadonlyArray1<'py, f64>,
+    rho_strip_ohm_m: PyReadonlyArray1<'py, f64>,
+    rho_wire_ohm_m: PyReadonlyArray1<'py, f64>,
     mu: f64,
 ) -> PyPcResult<Bound<'py, PyArray1<f64>>> {
-    let (f, n, h, r) = (
+    let (f, n, h) = (
         force_n.as_slice()?,
         n_spots.as_slice()?,
         hardness_pa.as_slice()?,
-        rho_sum_ohm_m.as_slice()?,
     );
-    let out = py.detach(|| aspot::contact_resistances_ohm(f, n, h, r, mu))?;
+    let (r1, r2) = (rho_strip_ohm_m.as_slice()?, rho_wire_ohm_m.as_slice()?);
+    let out = py.detach(|| aspot::contact_resistances_ohm(f, n, h, r1, r2, mu))?;
     Ok(out.into_pyarray(py))
 }
 
@@ -88,7 +89,7 @@ fn voltage_margin<'py>(
     amplitude_v: f64,
     omega_rad_s: f64,
     detachment_s: f64,
-    n_points: usize,
+    n_points: u64,
 ) -> PyPcResult<Bound<'py, PyDict>> {
     let c = VoltageCriterion {
         amplitude_v,
@@ -96,7 +97,7 @@ fn voltage_margin<'py>(
         detachment_s,
     };
     c.validate()?;
-    let (t, u) = c.cycle(n_points);
+    let (t, u) = c.cycle(n_points)?;
     let (t_min, u_min) = c.minimum();
     let d = PyDict::new(py);
     let set = |k: &str, v: Bound<'py, PyAny>| d.set_item(k, v);
@@ -220,11 +221,19 @@ impl PySparkModel {
     }
 }
 
+/// The `hardness_basis` of a material given by its H (the paper's study wire and rig).
+const GIVEN_HARDNESS: &str = "given";
+
 fn wire_dict<'py>(py: Python<'py>, m: &materials::WireMaterial) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("name", &m.name)?;
     d.set_item("family", &m.family)?;
     d.set_item("hardness_pa", m.hardness_pa)?;
+    d.set_item("vickers_hv", m.vickers_hv)?;
+    d.set_item(
+        "hardness_basis",
+        m.hardness_basis.map_or(GIVEN_HARDNESS, |b| b.name()),
+    )?;
     d.set_item("resistivity_ohm_m", m.resistivity_ohm_m)?;
     d.set_item("boiling_k", m.boiling_k)?;
     d.set_item("solidus_k", m.solidus_k)?;
@@ -242,13 +251,17 @@ fn eta_interval(
     Ok(rate::eta_interval(sparks.as_slice()?, steps, level)?)
 }
 
-/// The built-in contact-wire table as a list of dicts.
+/// The built-in contact-wire table as a list of dicts, the alloys' H on `hardness_basis`.
 #[pyfunction]
-fn wire_materials(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
-    materials::wire_materials()
+fn wire_materials<'py>(
+    py: Python<'py>,
+    hardness_basis: &str,
+) -> PyPcResult<Vec<Bound<'py, PyDict>>> {
+    let basis = materials::HardnessBasis::parse(hardness_basis)?;
+    Ok(materials::wire_materials_on(basis)
         .iter()
         .map(|m| wire_dict(py, m))
-        .collect()
+        .collect::<PyResult<_>>()?)
 }
 
 /// The built-in strip table as a list of dicts.
@@ -266,11 +279,22 @@ fn strip_materials(py: Python<'_>) -> PyResult<Vec<Bound<'_, PyDict>>> {
         .collect()
 }
 
-/// One contact-wire material by name (error lists the known names).
+/// One contact-wire material by name, H on `hardness_basis` (errors list the known names).
 #[pyfunction]
-fn wire_material<'py>(py: Python<'py>, name: &str) -> PyPcResult<Bound<'py, PyDict>> {
-    let m = materials::wire_material(name)?;
+fn wire_material<'py>(
+    py: Python<'py>,
+    name: &str,
+    hardness_basis: &str,
+) -> PyPcResult<Bound<'py, PyDict>> {
+    let basis = materials::HardnessBasis::parse(hardness_basis)?;
+    let m = materials::wire_material_on(name, basis)?;
     Ok(wire_dict(py, &m)?)
+}
+
+/// The hardness bases' names, the default first.
+#[pyfunction]
+fn hardness_bases() -> Vec<&'static str> {
+    materials::HardnessBasis::ALL.map(|b| b.name()).to_vec()
 }
 
 /// Strip resistivity by name.
@@ -290,6 +314,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(strip_materials, m)?)?;
     m.add_function(wrap_pyfunction!(wire_material, m)?)?;
     m.add_function(wrap_pyfunction!(strip_resistivity, m)?)?;
+    m.add_function(wrap_pyfunction!(hardness_bases, m)?)?;
     m.add_class::<PySparkModel>()?;
     Ok(())
 }

@@ -60,7 +60,7 @@ def _print_stats(stats: dict, label: str) -> None:
 def simulate_cmd(config, speed_kmh, out, plot_dir, as_json, quiet, wind_name, wind_seed, wind_speed_m_s, wind_angle_deg):
     """Run the pantograph(s) of CONFIG (TOML) along its catenary at --speed-kmh, optionally in
     wind (--wind W3, or --wind-speed-m-s U --wind-angle-deg A)."""
-    text = Path(config).read_text()
+    text = _dyn.read_config_file(config)
     overrides = _wind_overrides(wind_name, wind_seed, wind_speed_m_s, wind_angle_deg)
     result = _dyn.simulate(text, speed_kmh, overrides=overrides, progress=None if quiet else _progress(Path(config).stem))
     if out:
@@ -118,7 +118,7 @@ def _print_wind(w) -> None:
 @click.option("--plot", "plot_dir", type=click.Path(file_okay=False), help="Write figures into this directory.")
 def static_cmd(config, force_n, plot_dir):
     """Shape-finding (dropper lengths) and static elasticity along the first evaluated span."""
-    text = Path(config).read_text()
+    text = _dyn.read_config_file(config)
     st = _dyn.static_analysis(text, force_n=force_n)
     d = st.droppers
     first = int(d["span"].max() // 2)
