@@ -89,8 +89,34 @@ A = 0, I = {paper.STUDY_CURRENT_A:g} A, H = {paper.STUDY_HARDNESS_PA / 1e6:g} MP
 {status}
 {markdown_table(t)}
 
-- Kernel at the paper's σ {_rises([r for r in t.sort('paper_std_n')['eta_at_paper_std'].to_list()])} with the paper's σ; kernel / paper: {_ratio(t['eta_at_paper_std'].to_list(), t['paper_eta'].to_list())}.
+{_wind_trends(t) if wind else ""}- Kernel at the paper's σ {_rises([r for r in t.sort('paper_std_n')['eta_at_paper_std'].to_list()])} with the paper's σ; kernel / paper: {_ratio(t['eta_at_paper_std'].to_list(), t['paper_eta'].to_list())}.
 """
+
+
+def _wind_trends(t: pl.DataFrame) -> str:
+    """Whether our η and σ rise with wind speed at each attack angle and with the angle at each
+    speed (Table 4), computed, not asserted."""
+    from ..wind import TABLE_4
+
+    rows = {r["condition"]: r for r in t.iter_rows(named=True)}
+    speeds = sorted({c.speed_m_s for c in TABLE_4.values()})
+    angles = sorted({c.attack_angle_deg for c in TABLE_4.values()})
+    by = {(c.speed_m_s, c.attack_angle_deg): rows[n] for n, c in TABLE_4.items() if n in rows}
+
+    def trend(key, fixed, varied, speed_fixed):
+        verdicts = []
+        for f in fixed:
+            series = [by.get((f, v) if speed_fixed else (v, f), {}).get(key) for v in varied]
+            verdicts.append(_rises(series) == "rises")
+        return f"{sum(verdicts)} of {len(verdicts)}"
+
+    ours = (
+        f"- Ours: η rises with the attack angle at {trend('eta', speeds, angles, True)} wind speeds and with the\n"
+        f"  wind speed at {trend('eta', angles, speeds, False)} attack angles; σ (0–20 Hz) with the angle at\n"
+        f"  {trend('std_n', speeds, angles, True)} speeds and with the speed at {trend('std_n', angles, speeds, False)} angles"
+    )
+    by = {(c.speed_m_s, c.attack_angle_deg): {"eta": rows[n]["paper_eta"]} for n, c in TABLE_4.items() if n in rows}
+    return f"{ours}; the paper's η: {trend('eta', speeds, angles, True)} and {trend('eta', angles, speeds, False)}.\n"
 
 
 def _table6(t: pl.DataFrame, grid_note: str) -> str:
