@@ -308,3 +308,40 @@ def test_study_file(data):
     cases = check(lambda: load_study(doc), None)
     if cases is not None:
         assert all(isinstance(c, dict) for c in cases[0])
+
+
+def _cli(args) -> None:
+    """A CLI call: success, or exit 2 with one ``pcspark: error:`` line and no traceback."""
+    from click.testing import CliRunner
+
+    from pcspark.cli import main
+
+    r = CliRunner().invoke(main, [str(a) for a in args])
+    assert r.exception is None or isinstance(r.exception, SystemExit), repr(r.exception)
+    if r.exit_code != 0:
+        assert r.exit_code == 2, r.output
+        lines = [line for line in r.output.splitlines() if "error" in line.lower()]
+        assert len(lines) == 1 and "Traceback" not in r.output, r.output
+
+
+@FUZZ
+@given(st.data())
+def test_cli_spark_rate_with_corrupted_series(tmp_path_factory, data):
+    rows = data.draw(st.lists(st.tuples(_CELLS, _CELLS, _CELLS), max_size=4))
+    path = tmp_path_factory.mktemp("c") / data.draw(st.sampled_from(["s.csv", "s.parquet"]))
+    body = "time_s,force_n,current_a\n" + "\n".join(",".join(r) for r in rows)
+    path.write_bytes(data.draw(st.sampled_from([body.encode(), body.encode()[:7], b"\xff\xfe\x00", b"PAR1" + body.encode()])))
+    extra = data.draw(st.sampled_from([[], ["--repetitions", 2**70], ["--threads", 0], ["--seed", -5], ["--material", ""]]))
+    _cli(["spark-rate", "--input", path, *extra])
+
+
+@SLOW_FUZZ
+@given(st.data())
+def test_cli_static_and_grid_with_corrupted_toml(tmp_path_factory, data):
+    base = dynamics.tomllib.loads(dynamics.config_text("en50318_2018", TINY))
+    doc, _ = _mutated(dynamics.to_toml(base), data)
+    text = dynamics.to_toml(doc)
+    cut = data.draw(st.integers(min_value=0, max_value=len(text)))
+    path = tmp_path_factory.mktemp("t") / "c.toml"
+    path.write_text(data.draw(st.sampled_from([text, text[:cut], "# only a comment\n", ""])))
+    _cli([data.draw(st.sampled_from(["static", "grid"])), path])
