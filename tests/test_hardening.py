@@ -236,3 +236,9 @@ def test_wind_spectra_and_buffeting_stay_finite():
 def test_wind_nyquist_message_names_the_cutoff():
     with pytest.raises(ParameterError, match=r"dt_s = 0.05 s .*0\.5 / cutoff_hz\] = \(0, 5e-301\] \(Nyquist of cutoff_hz = 1e300 Hz\)"):
         wind.wind_field(wind.WindConditions(20.0), [0.0, 10.0], duration_s=1.0, cutoff_hz=1e300)
+
+
+@pytest.mark.parametrize("value", [None, 1.0, "text", [1, 2]])
+def test_to_toml_needs_a_mapping(value):
+    with pytest.raises(ShapeError, match="to_toml needs a mapping"):
+        dynamics.to_toml(value)

@@ -94,6 +94,8 @@ def _toml_value(v) -> str:
 
 def to_toml(data: Mapping, _prefix: str = "") -> str:
     """Write a nested mapping (tables of scalars and arrays) as TOML."""
+    if not isinstance(data, Mapping):
+        raise ShapeError(f"to_toml needs a mapping of TOML tables, got {type(data).__name__}")
     lines = [f"{k} = {_toml_value(v)}" for k, v in data.items() if not isinstance(v, Mapping)]
     for k, v in data.items():
         if isinstance(v, Mapping):
