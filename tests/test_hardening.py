@@ -174,7 +174,7 @@ def test_missing_field_names_its_own_table():
 def test_messages_name_user_parameters_not_internal_ones():
     with pytest.raises(ParameterError, match=r"rho_wire_ohm_m\[0\] = -1"):
         pcspark.contact_resistance(100.0, 10.0, 3.6e8, 7e-6, -1.0)
-    with pytest.raises(ParameterError, match=r"frequency_hz = -50(\.0)? Hz"):
+    with pytest.raises(ParameterError, match=r"frequency_hz = -50(\.0)? Hz .*\[0\.001, 1e6\] Hz"):
         pcspark.voltage_margin(frequency_hz=-50.0)
     with pytest.raises(ParameterError, match=r"theta0_k = 1\.18\d*e\+?21 K .*\[1, 10000\] K"):
         pcspark.spark_rate([100.0], [10.0], theta0_k=2**70)
@@ -242,3 +242,9 @@ def test_wind_nyquist_message_names_the_cutoff():
 def test_to_toml_needs_a_mapping(value):
     with pytest.raises(ShapeError, match="to_toml needs a mapping"):
         dynamics.to_toml(value)
+
+
+@pytest.mark.parametrize("kw, name", [({"speed_kmh": 5e-324}, "speed_kmh"), ({"frequency_hz": 5e-324}, "frequency_hz"), ({"detachment_s": 1e307}, "detachment_s")])
+def test_voltage_margin_extremes_found_by_the_fuzzer(kw, name):
+    with pytest.raises(ParameterError, match=name):
+        pcspark.voltage_margin(**kw)

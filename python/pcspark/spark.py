@@ -22,6 +22,8 @@ from .materials import DEFAULT_HARDNESS_BASIS, HARDNESS_BASES, WireMaterial, str
 DEFAULT_MATERIAL = "paper"
 DEFAULT_STRIP = "metal-impregnated-carbon"
 _TEMPERATURE_MODELS = ("wiedemann-franz", "kohlrausch")
+#: Longest detachment time the supply-voltage criterion accepts, s (core: VoltageCriterion).
+MAX_DETACHMENT_S = 1e6
 
 
 def spot_temperature(
@@ -93,11 +95,11 @@ class VoltageMargin:
 def detachment_time(speed_kmh: float, contact_width_m: float = 0.025) -> float:
     """Detachment time Δt = l0 / v in s (paper §2.2)."""
     v = positive("speed_kmh", speed_kmh, "km/h")
-    dt = positive("contact_width_m", contact_width_m, "m") / (v / 3.6)
-    if not (math.isfinite(dt) and dt > 0):
+    dt = positive("contact_width_m", contact_width_m, "m") * 3.6 / v
+    if not (math.isfinite(dt) and 0 < dt <= MAX_DETACHMENT_S):
         raise ParameterError(
             f"speed_kmh = {v} km/h with contact_width_m = {contact_width_m} m gives a detachment time"
-            f" of {dt} s: allowed (0, inf) s"
+            f" of {dt} s: allowed (0, {MAX_DETACHMENT_S:g}] s"
         )
     return dt
 
@@ -120,9 +122,10 @@ def voltage_margin(
     """
     dt = detachment_time(speed_kmh, contact_width_m) if detachment_s is None else real("detachment_s", detachment_s, "s")
     n = integer("n_points", n_points, 2, limit("voltage_points"))
-    omega = 2.0 * math.pi * positive("frequency_hz", frequency_hz, "Hz")
-    if not math.isfinite(omega):
-        raise ParameterError(f"frequency_hz = {frequency_hz} Hz is out of range: allowed (0, 1e300] Hz")
+    f = real("frequency_hz", frequency_hz, "Hz")
+    if not 1e-3 <= f <= 1e6:
+        raise ParameterError(f"frequency_hz = {f} Hz is out of range: allowed [0.001, 1e6] Hz")
+    omega = 2.0 * math.pi * f
     breakdown_v = real("breakdown_v", breakdown_v, "V")
     if not (math.isfinite(breakdown_v) and breakdown_v >= 0):
         raise ParameterError(f"breakdown_v = {breakdown_v} V is out of range: allowed [0, inf) V")

@@ -48,8 +48,21 @@ impl VoltageCriterion {
     /// Check the parameters.
     pub fn validate(&self) -> Result<()> {
         check::positive("amplitude_v", self.amplitude_v, "V")?;
-        check::positive("omega_rad_s", self.omega_rad_s, "rad/s")?;
-        check::positive("detachment_s", self.detachment_s, "s")?;
+        // Supplies from 1 mHz to 1 MHz, detachments up to 1e6 s: ω·t stays far inside f64.
+        check::within(
+            "omega_rad_s (2π × frequency_hz)",
+            self.omega_rad_s,
+            TAU * 1e-3,
+            TAU * 1e6,
+            "rad/s",
+        )?;
+        check::within(
+            "detachment_s",
+            self.detachment_s,
+            f64::MIN_POSITIVE,
+            1e6,
+            "s",
+        )?;
         Ok(())
     }
 
