@@ -63,7 +63,7 @@ impl Wire {
     /// Force per unit length (lateral, vertical) for the relative flow `(vy, vz)`, N/m.
     #[inline]
     fn force_n_m(&self, vy: f64, vz: f64) -> (f64, f64) {
-        let speed = vy.hypot(vz);
+        let speed = (vy * vy + vz * vz).sqrt();
         let (cd, cl) = if self.drag.constant() && self.lift.constant() {
             (self.drag.value[0], self.lift.value[0])
         } else {
@@ -201,16 +201,24 @@ impl AeroLoad {
         scale: f64,
         out: &mut [f64],
     ) {
-        let field = self.field.as_ref().filter(|_| turbulent);
-        let time = field.map(|f| f.time_weight(t_s));
+        // The gust (u, w) of every grid point at t_s, turned into (lateral, vertical) and
+        // faded in, once per call; each node then interpolates between two points.
         let r = self.ramp(t_s);
+        let gusts: Option<Vec<(f64, f64)>> = self.field.as_ref().filter(|_| turbulent).map(|f| {
+            f.at_time(f.time_weight(t_s))
+                .into_iter()
+                .map(|(u, w)| {
+                    (
+                        r * (u * self.along[0] + w * self.normal[0]),
+                        r * (u * self.along[1] + w * self.normal[1]),
+                    )
+                })
+                .collect()
+        });
         for n in &self.nodes {
-            let (mut gy, mut gz) = (0.0, 0.0);
-            if let (Some(f), Some(tw)) = (field, time) {
-                let (u, w) = f.velocity_m_s(n.grid, tw);
-                gy = r * (u * self.along[0] + w * self.normal[0]);
-                gz = r * (u * self.along[1] + w * self.normal[1]);
-            }
+            let (gy, gz) = gusts
+                .as_ref()
+                .map_or((0.0, 0.0), |g| GridField::between(g, n.grid));
             let (dy, dz) = (3 * n.node + 1, 3 * n.node + 2);
             let (wy, wz) = v.map_or((0.0, 0.0), |v| (v[dy], v[dz]));
             let vy = self.speed_m_s * self.along[0] + gy - wy;

@@ -228,20 +228,42 @@ impl GridField {
         (p, g - p as f64)
     }
 
-    /// (u, w) at grid position `at` and time sample (p, a) from [`Self::time_weight`], m/s.
+    /// (u, w) of grid point `j` at time sample (p, a) from [`Self::time_weight`], m/s.
     #[inline]
-    pub fn velocity_m_s(&self, at: GridPoint, (p, a): (usize, f64)) -> (f64, f64) {
-        let value = |v: &[f64]| {
-            let j = at.index * self.steps + p;
-            let left = v[j] + a * (v[j + 1] - v[j]);
-            if at.weight == 0.0 {
-                return left;
-            }
-            let k = j + self.steps;
-            let right = v[k] + a * (v[k + 1] - v[k]);
-            left + at.weight * (right - left)
+    fn point_m_s(&self, j: usize, (p, a): (usize, f64)) -> (f64, f64) {
+        let k = j * self.steps + p;
+        let lerp = |v: &[f64]| v[k] + a * (v[k + 1] - v[k]);
+        (lerp(&self.u_m_s), lerp(&self.w_m_s))
+    }
+
+    /// (u, w) at every grid point at time sample `tw` (for [`Self::between`]), m/s.
+    pub fn at_time(&self, tw: (usize, f64)) -> Vec<(f64, f64)> {
+        (0..self.points).map(|j| self.point_m_s(j, tw)).collect()
+    }
+
+    /// Linear interpolation in space of per-point values (from [`Self::at_time`]) at `at`.
+    #[inline]
+    pub fn between(values: &[(f64, f64)], at: GridPoint) -> (f64, f64) {
+        let left = values[at.index];
+        if at.weight == 0.0 {
+            return left;
+        }
+        let right = values[at.index + 1];
+        (
+            left.0 + at.weight * (right.0 - left.0),
+            left.1 + at.weight * (right.1 - left.1),
+        )
+    }
+
+    /// (u, w) at grid position `at` and time sample `tw`: bilinear, as the runs use it, m/s.
+    pub fn velocity_m_s(&self, at: GridPoint, tw: (usize, f64)) -> (f64, f64) {
+        let left = self.point_m_s(at.index, tw);
+        let right = if at.weight == 0.0 {
+            left
+        } else {
+            self.point_m_s(at.index + 1, tw)
         };
-        (value(&self.u_m_s), value(&self.w_m_s))
+        GridField::between(&[left, right], GridPoint { index: 0, ..at })
     }
 
     /// The tabulated u series of grid point `j`.
