@@ -1,10 +1,14 @@
-"""Benchmark (not a test): the EN 50318 reference run at 300 km/h.
+"""Benchmark (not a test) of the pantograph–catenary dynamics against the issue 9 targets.
 
-Prints simulated seconds per wall second, degrees of freedom, time step and steps per second
-for the shipped numerics (0.25 m elements, 0.5 ms) in 3-D and in the vertical-plane model, and
-for coarser ones, single-threaded.
+For each target (EN 50318:2002 at 300 km/h and EN 50318:2018 at 320 km/h in the default 3-D model,
+and the 2002 case with ``vertical_plane = true``) it prints the simulated seconds per wall second,
+the ratio to the target, DOFs, steps and residual checks per step, and the runs per core-hour of
+the 2018 case; the geometrically exact cable elements (``linearised_cables = false``) run as the
+baseline in the same process. One thread (RAYON_NUM_THREADS=1); ``--repeat`` runs every case
+several times and prints the range (the development machine is shared: the best figure is the
+quietest, the range shows the noise).
 
-    python benches/dynamics_bench.py [--edition 2002|2018] [--speed-kmh 300]
+    python benches/dynamics_bench.py [--repeat 3] [--skip-exact]
 """
 
 from __future__ import annotations
@@ -17,33 +21,56 @@ os.environ.setdefault("RAYON_NUM_THREADS", "1")
 
 import pcspark  # noqa: E402
 
+EXACT = {"simulation": {"linearised_cables": False}}
+LINEAR = {"simulation": {"linearised_cables": True}}
+PLANE = {"simulation": {"vertical_plane": True}}
+
+#: (label, example, speed km/h, overrides, target in simulated s per wall s or None).
 CASES = [
-    ("shipped (h = 0.25 m, dt = 0.5 ms)", None),
-    ("vertical plane, h = 0.25 m, dt = 0.5 ms", {"simulation": {"vertical_plane": True}}),
-    ("h = 0.5 m, dt = 1 ms", {"simulation": {"element_length_m": 0.5, "dt_s": 1e-3}}),
-    ("h = 1 m, dt = 2 ms", {"simulation": {"element_length_m": 1.0, "dt_s": 2e-3}}),
+    ("2002 @ 300, 3-D default", "en50318_2002", 300.0, None, 1.0),
+    ("2018 @ 320, 3-D default", "en50318_2018", 320.0, None, 0.8),
+    ("2002 @ 300, vertical_plane", "en50318_2002", 300.0, PLANE, 5.0),
+    ("2002 @ 300, 3-D linearised cables", "en50318_2002", 300.0, LINEAR, None),
+    ("2002 @ 300, 3-D exact cables", "en50318_2002", 300.0, EXACT, None),
+    ("2018 @ 320, 3-D exact cables", "en50318_2018", 320.0, EXACT, None),
 ]
+
+
+def run_case(name: str, speed_kmh: float, overrides) -> tuple[float, dict, int, float]:
+    t0 = time.perf_counter()
+    res = pcspark.simulate(name, speed_kmh, overrides=overrides)
+    wall = time.perf_counter() - t0
+    steps = res.steps.height - 1
+    return wall, res.info, steps, float(res.steps["iterations"][1:].mean())
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--edition", default="2002", choices=["2002", "2018"])
-    ap.add_argument("--speed-kmh", type=float, default=300.0)
+    ap.add_argument("--repeat", type=int, default=1, help="runs per case (range printed)")
+    ap.add_argument("--skip-exact", action="store_true", help="leave out the exact-cable baselines")
     args = ap.parse_args()
-    name = f"en50318_{args.edition}"
-    print(f"{name} at {args.speed_kmh:g} km/h, one core")
-    print(f"{'numerics':40s} {'DOFs':>7s} {'dt (s)':>8s} {'steps':>7s} {'it/step':>8s} {'wall (s)':>9s} {'sim s/wall s':>13s} {'steps/s':>8s}")
-    for label, overrides in CASES:
-        t0 = time.perf_counter()
-        res = pcspark.simulate(name, args.speed_kmh, overrides=overrides)
-        wall = time.perf_counter() - t0
-        info = res.info
-        steps = res.steps.height - 1
-        its = res.steps["iterations"].mean()
-        print(
-            f"{label:40s} {info['dofs']:7d} {info['dt_s']:8.4f} {steps:7d} {its:8.2f} {wall:9.2f} "
-            f"{info['simulated_s'] / wall:13.3f} {steps / wall:8.0f}"
-        )
+    print(f"one core, {args.repeat} run(s) per case; ratio = simulated s / wall s (wall includes building the model)")
+    print(f"{'case':36s} {'DOFs':>6s} {'steps':>6s} {'it/step':>7s} {'wall (s)':>13s} {'× real time':>13s} {'× target':>11s}")
+    best_2018 = {}
+    for label, name, v, overrides, target in CASES:
+        if args.skip_exact and overrides is EXACT:
+            continue
+        walls = []
+        for _ in range(args.repeat):
+            wall, info, steps, its = run_case(name, v, overrides)
+            walls.append(wall)
+        lo, hi = min(walls), max(walls)
+        sim = info["simulated_s"]
+        ratio = f"{sim / hi:.2f}–{sim / lo:.2f}" if args.repeat > 1 else f"{sim / lo:.2f}"
+        tgt = ""
+        if target is not None:
+            tgt = f"{sim / hi / target:.2f}–{sim / lo / target:.2f}" if args.repeat > 1 else f"{sim / lo / target:.2f}"
+        wall_s = f"{lo:.2f}–{hi:.2f}" if args.repeat > 1 else f"{lo:.2f}"
+        print(f"{label:36s} {info['dofs']:6d} {steps:6d} {its:7.2f} {wall_s:>13s} {ratio:>13s} {tgt:>11s}")
+        if name == "en50318_2018":
+            best_2018[label] = lo
+    for label, wall in best_2018.items():
+        print(f"runs per core-hour of the 2018 case ({label}): {3600.0 / wall:.0f}")
 
 
 if __name__ == "__main__":

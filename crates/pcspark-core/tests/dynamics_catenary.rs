@@ -268,17 +268,20 @@ fn contact_force_converges_in_time_step_and_element_length() {
 
 #[test]
 fn results_are_bit_identical_whatever_the_thread_count() {
-    let c = short_2018(5, 1.0, 2e-3);
-    let go = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        pool.install(|| run(&c, 300.0).1)
-    };
-    let (a, b) = (go(1), go(2));
-    assert_eq!(a.contact_force_n, b.contact_force_n);
-    assert_eq!(a.support_uplift_m, b.support_uplift_m);
+    for linearised in [false, true] {
+        let mut c = short_2018(5, 1.0, 2e-3);
+        c.simulation.linearised_cables = linearised;
+        let go = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| run(&c, 300.0).1)
+        };
+        let (a, b) = (go(1), go(2));
+        assert_eq!(a.contact_force_n, b.contact_force_n);
+        assert_eq!(a.support_uplift_m, b.support_uplift_m);
+    }
 }
 
 #[test]
@@ -417,6 +420,68 @@ fn irregularity_response_is_linear_for_small_amplitudes_and_a_table_is_equivalen
     );
 }
 
+/// The geometrically exact 3-D reference of the model comparisons below: 5 spans of the 2018
+/// catenary at 320 km/h with the validation's numerics (h = 0.25 m, Δt = 0.5 ms), run once.
+fn exact_5_span_reference() -> &'static (Model, RunOutput) {
+    static REFERENCE: std::sync::OnceLock<(Model, RunOutput)> = std::sync::OnceLock::new();
+    REFERENCE.get_or_init(|| run(&short_2018(5, 0.25, 5e-4), 320.0))
+}
+
+#[test]
+fn linearised_cables_reproduce_the_exact_statistics() {
+    // Linearising the wires about the static state neglects the change of their tension with
+    // the dynamic stretch, of second order in the wire slopes and displacements; droppers and
+    // contact stay exact. The acceptance: mean, σ, σ 0–5/5–20 Hz within 0.5 %, F_m ± 3σ
+    // within 0.5 % of F_m (F_m − 3σ is near zero here, −19.6 N: relative to itself the measure
+    // is meaningless), actual max/min within 1 N, support uplift within 0.5 mm, the same contact
+    // loss. Observed: mean 0.002 %, σ 0.09 %, F_m − 3σ 0.17 N, max/min 0.3/0.7 N, 0.005 mm.
+    let a = exact_5_span_reference();
+    let mut lin = short_2018(5, 0.25, 5e-4);
+    lin.simulation.linearised_cables = true;
+    let b = run(&lin, 320.0);
+    assert_eq!(a.0.free_dofs(), b.0.free_dofs());
+    let (sa, sb) = (
+        en50318::statistics(&a.0, &a.1, 0),
+        en50318::statistics(&b.0, &b.1, 0),
+    );
+    for (x, y, what) in [
+        (sa.mean_n, sb.mean_n, "mean"),
+        (sa.std_n, sb.std_n, "σ"),
+        (sa.std_0_5hz_n, sb.std_0_5hz_n, "σ 0–5 Hz"),
+        (sa.std_5_20hz_n, sb.std_5_20hz_n, "σ 5–20 Hz"),
+    ] {
+        assert!(
+            (x - y).abs() <= 0.005 * x.abs(),
+            "{what}: exact {x:.3} vs linearised {y:.3}\n{sa:?}\n{sb:?}"
+        );
+    }
+    for (x, y, what) in [
+        (sa.stat_max_n, sb.stat_max_n, "F_m + 3σ"),
+        (sa.stat_min_n, sb.stat_min_n, "F_m − 3σ"),
+    ] {
+        assert!(
+            (x - y).abs() <= 0.005 * sa.mean_n,
+            "{what}: exact {x:.3} vs linearised {y:.3}\n{sa:?}\n{sb:?}"
+        );
+    }
+    for (x, y, what) in [(sa.max_n, sb.max_n, "max"), (sa.min_n, sb.min_n, "min")] {
+        assert!(
+            (x - y).abs() <= 1.0,
+            "{what}: exact {x:.3} vs linearised {y:.3}"
+        );
+    }
+    let uplift = (sa.uplift_support_max_mm - sb.uplift_support_max_mm).abs();
+    assert!(uplift <= 0.5, "support uplift differs by {uplift:.3} mm");
+    assert_eq!(sa.contact_loss_pct, sb.contact_loss_pct);
+    // One element pass and one solve per step when no dropper changes state: at most two
+    // residual checks on average (the exact elements need about three).
+    let mean_its = |o: &RunOutput| {
+        o.iterations.iter().map(|&i| f64::from(i)).sum::<f64>() / o.iterations.len() as f64
+    };
+    let (ia, ib) = (mean_its(&a.1), mean_its(&b.1));
+    assert!(ib < ia - 0.5, "residual checks per step: exact {ia:.2}, linearised {ib:.2}");
+}
+
 #[test]
 fn vertical_plane_model_reproduces_the_3d_statistics() {
     // 5 spans of the 2018 catenary at 320 km/h with the validation's numerics (h = 0.25 m,
@@ -426,7 +491,8 @@ fn vertical_plane_model_reproduces_the_3d_statistics() {
     let full = short_2018(5, 0.25, 5e-4);
     let mut plane = full.clone();
     plane.simulation.vertical_plane = true;
-    let (a, b) = (run(&full, 320.0), run(&plane, 320.0));
+    let a = exact_5_span_reference();
+    let b = run(&plane, 320.0);
     // Only the vertical DOF of each wire node moves (the four wire ends are held) and the heads.
     let nodes = b.0.catenary.structure.coords.len();
     assert_eq!(b.0.free_dofs(), nodes - 4 + full.pantograph.masses_kg.len());
@@ -468,6 +534,6 @@ fn vertical_plane_model_reproduces_the_3d_statistics() {
     let uplift = sa.uplift_support_max_mm;
     close(uplift, sb.uplift_support_max_mm, uplift, "support uplift");
     assert_eq!(sa.contact_loss_pct, sb.contact_loss_pct);
-    let rms = filtered_difference(&a, &b);
+    let rms = filtered_difference(a, &b);
     assert!(rms < 0.02 * sa.std_n, "filtered RMS difference {rms:.3} N");
 }

@@ -109,6 +109,8 @@ def _run_json(result, p: int, speed_kmh: float, ranges=None) -> dict:
         "simulated_s": info["simulated_s"],
         "dofs": info["dofs"],
         "dt_s": info["dt_s"],
+        "steps": result.steps.height - 1,
+        "iterations_per_step": float(result.steps["iterations"][1:].mean()),
     }
     if ranges is not None:
         run["ranges"] = {k: list(v) for k, v in ranges.items()}

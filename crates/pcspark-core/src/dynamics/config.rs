@@ -198,6 +198,11 @@ pub struct SimulationConfig {
     /// statistics agree with the 3-D model to second order in the wire slopes (docs/dynamics.md).
     #[serde(default)]
     pub vertical_plane: bool,
+    /// Linearised cables (default `false`: geometrically exact cable elements): the wire
+    /// elements linearised about the static equilibrium, droppers and contact nonlinear, one
+    /// element pass and one solve per step ([`super::linear`], docs/dynamics.md).
+    #[serde(default)]
+    pub linearised_cables: bool,
 }
 
 fn default_filter_hz() -> f64 {

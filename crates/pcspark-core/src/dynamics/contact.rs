@@ -34,30 +34,39 @@ pub struct ActiveContact {
 pub struct ContactNewton {
     cache: Vec<(usize, Vec<f64>)>,
     capacity: usize,
+    /// Scratch of [`Self::correct`] (no allocation once warm): Z's columns, the capacitance
+    /// matrix and its right-hand side.
+    cols: Vec<[(usize, f64); 3]>,
+    s: Vec<f64>,
+    rhs: Vec<f64>,
 }
 
 impl ContactNewton {
     /// A cache for `pantographs` heads (three columns each, plus slack).
     pub fn new(pantographs: usize) -> ContactNewton {
         ContactNewton {
-            cache: Vec::new(),
             capacity: 4 * pantographs + 2,
+            ..Default::default()
         }
     }
 
-    /// Make sure K⁻¹e_dof is cached, most recently used last.
+    /// Make sure K⁻¹e_dof is cached, most recently used last (an evicted column's storage is
+    /// reused).
     fn ensure(&mut self, dof: usize, solve: &mut dyn FnMut(&mut [f64]), n: usize) {
         if let Some(k) = self.cache.iter().position(|(d, _)| *d == dof) {
             let hit = self.cache.remove(k);
             self.cache.push(hit);
             return;
         }
-        let mut e = vec![0.0; n];
+        let mut e = if self.cache.len() >= self.capacity {
+            let mut old = self.cache.remove(0).1;
+            old.fill(0.0);
+            old
+        } else {
+            vec![0.0; n]
+        };
         e[dof] = 1.0;
         solve(&mut e);
-        if self.cache.len() >= self.capacity {
-            self.cache.remove(0);
-        }
         self.cache.push((dof, e));
     }
 
@@ -81,46 +90,47 @@ impl ContactNewton {
         }
         // Columns of Z = K⁻¹G as (cache index, coefficient) triples; the 3m columns just used
         // are the most recent ones and the capacity exceeds 3m, so none was evicted.
+        let cache = &self.cache;
         let idx = |d: usize| {
-            self.cache
+            cache
                 .iter()
                 .position(|(x, _)| *x == d)
                 .expect("cached above")
         };
-        let cols: Vec<[(usize, f64); 3]> = contacts
-            .iter()
-            .map(|c| {
-                [
-                    (idx(c.head_dof), 1.0),
-                    (idx(c.wire_dofs[0]), -c.weights[0]),
-                    (idx(c.wire_dofs[1]), -c.weights[1]),
-                ]
-            })
-            .collect();
+        self.cols.clear();
+        self.cols.extend(contacts.iter().map(|c| {
+            [
+                (idx(c.head_dof), 1.0),
+                (idx(c.wire_dofs[0]), -c.weights[0]),
+                (idx(c.wire_dofs[1]), -c.weights[1]),
+            ]
+        }));
+        let cols = &self.cols;
         let gt = |c: &ActiveContact, v: &dyn Fn(usize) -> f64| {
             v(c.head_dof) - c.weights[0] * v(c.wire_dofs[0]) - c.weights[1] * v(c.wire_dofs[1])
         };
         let z = |k: usize, d: usize| {
             cols[k]
                 .iter()
-                .map(|&(ci, coef)| coef * self.cache[ci].1[d])
+                .map(|&(ci, coef)| coef * cache[ci].1[d])
                 .sum::<f64>()
         };
-        let mut s = vec![0.0; m * m];
-        let mut rhs = vec![0.0; m];
+        self.s.clear();
+        self.s.resize(m * m, 0.0);
+        self.rhs.clear();
+        self.rhs.resize(m, 0.0);
         for (j, cj) in contacts.iter().enumerate() {
-            rhs[j] = gt(cj, &|d| y[d]);
+            self.rhs[j] = gt(cj, &|d| y[d]);
             for k in 0..m {
-                s[j * m + k] = gt(cj, &|d| z(k, d)) + if j == k { 1.0 / ks } else { 0.0 };
+                self.s[j * m + k] = gt(cj, &|d| z(k, d)) + if j == k { 1.0 / ks } else { 0.0 };
             }
         }
-        solve_dense(&mut s, &mut rhs, m);
+        solve_dense(&mut self.s, &mut self.rhs, m);
         for k in 0..m {
-            for &(ci, coef) in &cols[k] {
-                let f = rhs[k] * coef;
-                for (yi, zi) in y.iter_mut().zip(&self.cache[ci].1) {
-                    *yi -= f * zi;
-                }
+            let [(c0, w0), (c1, w1), (c2, w2)] = cols[k].map(|(ci, coef)| (ci, self.rhs[k] * coef));
+            let (z0, z1, z2) = (&cache[c0].1, &cache[c1].1, &cache[c2].1);
+            for (i, yi) in y.iter_mut().enumerate() {
+                *yi -= w0 * z0[i] + w1 * z1[i] + w2 * z2[i];
             }
         }
     }

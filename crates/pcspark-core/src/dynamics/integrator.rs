@@ -33,11 +33,12 @@ impl Newmark {
         self.gamma / (self.beta * self.dt_s)
     }
 
-    /// Acceleration and velocity at the end of the step for the end displacement `u`.
+    /// Acceleration and velocity at the end of the step for the end displacement `u` (the
+    /// coefficients are loop-invariant: a loop over the degrees of freedom multiplies only).
     #[inline]
     pub fn kinematics(&self, u: f64, un: f64, vn: f64, an: f64) -> (f64, f64) {
         let (b, g, h) = (self.beta, self.gamma, self.dt_s);
-        let a = (u - un) / (b * h * h) - vn / (b * h) - (0.5 / b - 1.0) * an;
+        let a = (u - un) * self.mass_coef() - vn * (1.0 / (b * h)) - (0.5 / b - 1.0) * an;
         let v = vn + h * ((1.0 - g) * an + g * a);
         (a, v)
     }

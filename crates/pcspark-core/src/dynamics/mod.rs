@@ -6,7 +6,7 @@
 //! Modules, one per concept: [`config`] (TOML data), [`element`] (cable, dropper, bending),
 //! [`structure`] (FE assembly), [`catenary`] (mesh, shape-finding), [`statics`] (Newton statics,
 //! elasticity), [`pantograph`] (eq. 11), [`contact`], [`irregularity`] (eq. 17),
-//! [`integrator`] (Newmark), [`simulate`] (one run), [`filter`] and [`en50318`] (statistics).
+//! [`integrator`] (Newmark), [`linear`] (linearised cables), [`simulate`] (one run), [`filter`] and [`en50318`] (statistics).
 
 pub mod catenary;
 pub mod config;
@@ -16,6 +16,7 @@ pub mod en50318;
 pub mod filter;
 pub mod integrator;
 pub mod irregularity;
+pub mod linear;
 pub mod pantograph;
 pub mod simulate;
 pub mod sparse;

@@ -7,6 +7,7 @@ use super::config::Config;
 use super::contact::{ActiveContact, ContactNewton, penalty_force_n};
 use super::integrator::{Newmark, State, check_finite};
 use super::irregularity;
+use super::linear::{Linearised, Remainder};
 use super::pantograph::Pantograph;
 use super::sparse::{Cholesky, SymMatrix};
 use super::statics::{self, add_fixed_diagonal};
@@ -34,6 +35,9 @@ pub struct Model {
     free: Vec<usize>,
     /// Tangent blocks of the bars at the static equilibrium (stiffness-proportional damping).
     reference_blocks: Vec<[[f64; 3]; 3]>,
+    /// The linearised internal force when the model is linear apart from droppers and contact
+    /// (linearised cables or the vertical-plane model): one solve per step.
+    linear: Option<Linearised>,
     k_eff: SymMatrix,
     newmark: Newmark,
     /// Initial height of every head (at q = 0), m.
@@ -84,6 +88,11 @@ impl Model {
         let reference_blocks = catenary.structure.tangent_blocks(&zero);
         let (u_start, head_z0_m) = pressed_start(config, &catenary, &pantographs, uplift)?;
         let free = (0..dofs).filter(|&i| !fixed[i]).collect();
+        let linear = (config.simulation.linearised_cables || config.simulation.vertical_plane)
+            .then(|| {
+                let dropper_bars: Vec<usize> = catenary.droppers.iter().map(|d| d.bar).collect();
+                Linearised::new(&catenary.structure, &dropper_bars, &reference_blocks)
+            });
         Ok(Model {
             config: config.clone(),
             catenary,
@@ -94,6 +103,7 @@ impl Model {
             fixed,
             free,
             reference_blocks,
+            linear,
             k_eff,
             newmark,
             head_z0_m,
@@ -138,13 +148,8 @@ impl Model {
         let ks = self.config.contact.stiffness_n_m;
         let mut out = out;
         for (p, panto) in self.pantographs.iter().enumerate() {
-            let x = self.pantograph_x_m(p, t_s);
-            let (z_wire, nodes, w) = self.catenary.contact_point(u, x);
-            let z_head = self.head_z0_m[p] + u[panto.head_dof()];
-            let force = penalty_force_n(
-                ks,
-                z_head - z_wire - irregularity::height_m(&self.config.irregularity, x),
-            );
+            let (penetration, nodes, w) = self.penetration_m(p, u, t_s);
+            let force = penalty_force_n(ks, penetration);
             forces[p] = force;
             if force > 0.0 {
                 active.push(ActiveContact {
@@ -162,8 +167,63 @@ impl Model {
         }
     }
 
+    /// The contact's part of the remainder after an update to `u` (linearised stepping, see
+    /// [`super::linear`]): g_p·(P_p(u) − [p active]·k_s·δ_p(u)) added into `r` for every head,
+    /// then `forces` and `active` set for `u`.
+    fn contact_remainder(
+        &self,
+        u: &[f64],
+        t_s: f64,
+        forces: &mut [f64],
+        active: &mut Vec<ActiveContact>,
+        r: &mut [f64],
+    ) {
+        let ks = self.config.contact.stiffness_n_m;
+        for (p, panto) in self.pantographs.iter().enumerate() {
+            let (penetration, nodes, w) = self.penetration_m(p, u, t_s);
+            let was_active = active.iter().any(|c| c.head_dof == panto.head_dof());
+            let linear = if was_active { ks * penetration } else { 0.0 };
+            let change = penalty_force_n(ks, penetration) - linear;
+            r[panto.head_dof()] += change;
+            for k in 0..2 {
+                r[3 * nodes[k] + 2] -= change * w[k];
+            }
+        }
+        self.contact(u, t_s, forces, None, active);
+    }
+
+    /// Largest |r| at the heads' and contact points' degrees of freedom, fixed ones zeroed.
+    fn contact_worst(&self, u: &[f64], t_s: f64, r: &mut [f64]) -> f64 {
+        let mut worst = 0.0f64;
+        for (p, panto) in self.pantographs.iter().enumerate() {
+            let (_, nodes, _) = self.penetration_m(p, u, t_s);
+            for dof in [panto.head_dof(), 3 * nodes[0] + 2, 3 * nodes[1] + 2] {
+                if self.fixed[dof] {
+                    r[dof] = 0.0;
+                }
+                worst = worst.max(r[dof].abs());
+            }
+        }
+        worst
+    }
+
+    /// Penetration of head `p` into the running surface for state `u` at `t_s`, m, and the
+    /// contact-wire element's two nodes and weights.
+    fn penetration_m(&self, p: usize, u: &[f64], t_s: f64) -> (f64, [usize; 2], [f64; 2]) {
+        let x = self.pantograph_x_m(p, t_s);
+        let (z_wire, nodes, w) = self.catenary.contact_point(u, x);
+        let z_head = self.head_z0_m[p] + u[self.pantographs[p].head_dof()];
+        let gap = z_head - z_wire - irregularity::height_m(&self.config.irregularity, x);
+        (gap, nodes, w)
+    }
+
     /// Residual M·a + C·v + f_int(u) − f_ext − f_contact into `r` (zero at fixed DOFs); returns
-    /// the number of slack droppers.
+    /// the number of slack droppers. With the linearised internal force, the droppers'
+    /// nonlinear parts are stored in `nonlinear` (see [`super::linear`]).
+    ///
+    /// External forces beyond the constant load are added after the pantographs. In the
+    /// linearised stepping a force that depends on u or v must also add its change over an
+    /// update to the remainder (as the droppers and the contact do in [`Run::step`]).
     fn residual(
         &self,
         st: &State,
@@ -171,21 +231,35 @@ impl Model {
         forces: &mut [f64],
         r: &mut [f64],
         active: &mut Vec<ActiveContact>,
+        nonlinear: &mut [[f64; 3]],
     ) -> usize {
         let n_cat = self.catenary.structure.dofs();
         let alpha = self.config.catenary.damping.alpha_1_s;
-        for (i, ri) in r.iter_mut().enumerate() {
-            let rayleigh_mass = if i < n_cat { alpha * st.v[i] } else { 0.0 };
-            *ri = self.mass_kg[i] * (st.a[i] + rayleigh_mass) - self.load_n[i];
+        let (r_cat, r_panto) = r.split_at_mut(n_cat);
+        for (i, ri) in r_cat.iter_mut().enumerate() {
+            *ri = self.mass_kg[i] * (st.a[i] + alpha * st.v[i]) - self.load_n[i];
+        }
+        for (k, ri) in r_panto.iter_mut().enumerate() {
+            let i = n_cat + k;
+            *ri = self.mass_kg[i] * st.a[i] - self.load_n[i];
         }
         let s = &self.catenary.structure;
-        s.add_tangent_product(
-            &self.reference_blocks,
-            &st.v[..n_cat],
-            self.config.catenary.damping.beta_s,
-            &mut r[..n_cat],
-        );
-        let slack = s.add_internal_force(&st.u[..n_cat], &mut r[..n_cat]);
+        let beta = self.config.catenary.damping.beta_s;
+        let slack = match &self.linear {
+            Some(lin) => lin.add_forces(
+                s,
+                &self.reference_blocks,
+                &st.u,
+                &st.v,
+                beta,
+                nonlinear,
+                r_cat,
+            ),
+            None => {
+                s.add_tangent_product(&self.reference_blocks, |i| st.v[i], beta, r_cat);
+                s.add_internal_force(&st.u[..n_cat], r_cat)
+            }
+        };
         for p in &self.pantographs {
             p.add_chain_force(&p.stiffness_n_m, &st.u, r);
             p.add_chain_force(&p.damping_n_s_m, &st.v, r);
@@ -333,6 +407,8 @@ pub struct Run<'m> {
     forces: Vec<f64>,
     active: Vec<ActiveContact>,
     contact_newton: ContactNewton,
+    /// Droppers' nonlinear forces of the linearised model (empty for exact cables).
+    remainder: Remainder,
     /// The records so far.
     pub output: RunOutput,
 }
@@ -348,7 +424,15 @@ impl<'m> Run<'m> {
         let mut residual = vec![0.0; n];
         let mut forces = vec![0.0; model.pantographs.len()];
         let mut active = Vec::new();
-        model.residual(&state, 0.0, &mut forces, &mut residual, &mut active);
+        let mut remainder = Remainder::new(model.linear.as_ref());
+        model.residual(
+            &state,
+            0.0,
+            &mut forces,
+            &mut residual,
+            &mut active,
+            &mut remainder.nonlinear,
+        );
         for (i, ai) in state.a.iter_mut().enumerate() {
             if !model.fixed[i] && model.mass_kg[i] > 0.0 {
                 *ai = -residual[i] / model.mass_kg[i];
@@ -375,6 +459,7 @@ impl<'m> Run<'m> {
             forces,
             active,
             contact_newton,
+            remainder,
             output,
         };
         run.record(0);
@@ -407,6 +492,14 @@ impl<'m> Run<'m> {
 
     /// One Newmark step with modified-Newton iterations.
     pub fn step(&mut self) -> Result<()> {
+        match &self.model.linear {
+            Some(lin) => self.step_linearised(lin),
+            None => self.step_exact(),
+        }
+    }
+
+    /// Modified Newton on the exact residual, re-evaluated after every update.
+    fn step_exact(&mut self) -> Result<()> {
         let m = self.model;
         let nm = m.newmark;
         std::mem::swap(&mut self.previous, &mut self.state);
@@ -430,6 +523,7 @@ impl<'m> Run<'m> {
                 &mut self.forces,
                 &mut self.residual,
                 &mut self.active,
+                &mut [],
             );
             let worst = m
                 .free
@@ -453,15 +547,78 @@ impl<'m> Run<'m> {
                 st.u[i] -= self.residual[i];
             }
         }
-        Err(Error::Diverged {
-            time_s: t,
-            reason: format!(
-                "modified Newton did not converge in {} iterations (tolerance {tol} N)",
-                m.config.simulation.max_iterations
-            ),
-        })
+        Err(not_converged(t, m))
     }
 
+    /// The linearised model ([`super::linear`]): the full residual once at the predictor, then
+    /// updates whose residual is the droppers' and the contact's remainder only.
+    fn step_linearised(&mut self, lin: &Linearised) -> Result<()> {
+        let m = self.model;
+        let nm = m.newmark;
+        std::mem::swap(&mut self.previous, &mut self.state);
+        let t = self.previous.time_s + nm.dt_s;
+        self.state.time_s = t;
+        let (prev, st) = (&self.previous, &mut self.state);
+        for &i in &m.free {
+            let u = nm.predict(prev.u[i], prev.v[i], prev.a[i]);
+            let (a, v) = nm.kinematics(u, prev.u[i], prev.v[i], prev.a[i]);
+            st.u[i] = u;
+            st.a[i] = a;
+            st.v[i] = v;
+        }
+        let mut slack = m.residual(
+            st,
+            t,
+            &mut self.forces,
+            &mut self.residual,
+            &mut self.active,
+            &mut self.remainder.nonlinear,
+        );
+        let mut worst = m
+            .free
+            .iter()
+            .fold(0.0f64, |w, &i| w.max(self.residual[i].abs()));
+        let tol = m.config.simulation.tolerance_n;
+        let s = &m.catenary.structure;
+        for iteration in 1..=m.config.simulation.max_iterations {
+            check_finite(t, worst)?;
+            if worst <= tol {
+                self.output.slack_droppers.push(slack as u32);
+                self.record(iteration as u32);
+                return Ok(());
+            }
+            self.chol.solve_in_place(&mut self.residual);
+            let chol = &mut self.chol;
+            self.contact_newton.correct(
+                &mut self.residual,
+                &self.active,
+                m.config.contact.stiffness_n_m,
+                &mut |v| chol.solve_in_place(v),
+            );
+            let st = &mut self.state;
+            let (ca, cv) = (nm.mass_coef(), nm.gamma / (nm.beta * nm.dt_s));
+            for &i in &m.free {
+                let d = self.residual[i];
+                st.u[i] -= d;
+                st.a[i] -= ca * d;
+                st.v[i] -= cv * d;
+            }
+            self.residual.fill(0.0);
+            slack = self.remainder.update(lin, s, &st.u, &mut self.residual);
+            m.contact_remainder(
+                &st.u,
+                t,
+                &mut self.forces,
+                &mut self.active,
+                &mut self.residual,
+            );
+            worst = self.remainder.worst(lin, s, &m.fixed, &mut self.residual);
+            worst = worst.max(m.contact_worst(&st.u, t, &mut self.residual));
+        }
+        Err(not_converged(t, m))
+    }
+
+    /// Record the converged state of a step taken with `iterations` residual checks.
     fn record(&mut self, iterations: u32) {
         let m = self.model;
         let t = self.state.time_s;
@@ -497,9 +654,65 @@ impl<'m> Run<'m> {
     }
 }
 
+fn not_converged(time_s: f64, m: &Model) -> Error {
+    Error::Diverged {
+        time_s,
+        reason: format!(
+            "modified Newton did not converge in {} iterations (tolerance {} N)",
+            m.config.simulation.max_iterations, m.config.simulation.tolerance_n
+        ),
+    }
+}
+
 /// Build the model and run it to the end.
 pub fn simulate(config: &Config, speed_m_s: f64) -> Result<(Model, RunOutput)> {
     let model = Model::new(config, speed_m_s)?;
     let out = Run::new(&model)?.finish()?;
     Ok((model, out))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The linearised stepping accepts a step on the remainder of the droppers and the contact
+    /// only; a fresh evaluation of the whole residual at every accepted state must agree, i.e.
+    /// be within the tolerance too (coarse 5-span 2018 model, 0.6 s, droppers slackening).
+    #[test]
+    fn linearised_steps_leave_a_full_residual_within_the_tolerance() {
+        let text = include_str!("../../../../python/pcspark/data/en50318_2018.toml");
+        let mut c = Config::from_toml(text).unwrap();
+        c.catenary.spans = 5;
+        c.simulation.element_length_m = 1.0;
+        c.simulation.dt_s = 2e-3;
+        c.simulation.evaluation_first_span = 2;
+        c.simulation.evaluation_spans = 1;
+        c.simulation.linearised_cables = true;
+        let model = Model::new(&c, 320.0 / 3.6).unwrap();
+        let mut run = Run::new(&model).unwrap();
+        let mut r = vec![0.0; model.dofs()];
+        let (mut forces, mut active) = (vec![0.0; 1], Vec::new());
+        let mut nonlinear = run.remainder.nonlinear.clone();
+        let (mut solves, mut slack) = (0, 0);
+        for _ in 0..300 {
+            run.step().unwrap();
+            solves += run.output.iterations.last().unwrap() - 1;
+            slack += run.output.slack_droppers.last().unwrap();
+            let t = run.time_s();
+            model.residual(
+                &run.state,
+                t,
+                &mut forces,
+                &mut r,
+                &mut active,
+                &mut nonlinear,
+            );
+            let worst = r.iter().fold(0.0f64, |w, x| w.max(x.abs()));
+            assert!(
+                worst <= 1.001 * c.simulation.tolerance_n,
+                "t = {t}: residual {worst} N"
+            );
+        }
+        assert!(solves >= 300 && slack > 0, "{solves} solves, {slack} slack");
+    }
 }

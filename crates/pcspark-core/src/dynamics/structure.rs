@@ -136,19 +136,20 @@ impl Structure {
 
     /// out += `scale`·K·x element by element, K the tangent whose bar blocks are `blocks`
     /// (fixed rows are not zeroed here). Cheaper than a sparse product: no index arrays.
+    /// The vector is given element-wise, `x(dof)` (e.g. u + β·v without a scratch vector).
     pub fn add_tangent_product(
         &self,
         blocks: &[[[f64; 3]; 3]],
-        x: &[f64],
+        x: impl Fn(usize) -> f64,
         scale: f64,
         out: &mut [f64],
     ) {
         for (bar, k) in self.bars.iter().zip(blocks) {
             let [a, b] = bar.nodes;
             let d = [
-                x[3 * b] - x[3 * a],
-                x[3 * b + 1] - x[3 * a + 1],
-                x[3 * b + 2] - x[3 * a + 2],
+                x(3 * b) - x(3 * a),
+                x(3 * b + 1) - x(3 * a + 1),
+                x(3 * b + 2) - x(3 * a + 2),
             ];
             for i in 0..3 {
                 let f = scale * (k[i][0] * d[0] + k[i][1] * d[1] + k[i][2] * d[2]);
@@ -156,10 +157,10 @@ impl Structure {
                 out[3 * b + i] += f;
             }
         }
-        self.add_chord_force(|n| x[3 * n + 2], scale, out);
-        self.add_bending_force(|n, axis| x[3 * n + axis], scale, out);
+        self.add_chord_force(|n| x(3 * n + 2), scale, out);
+        self.add_bending_force(|n, axis| x(3 * n + axis), scale, out);
         for s in &self.springs {
-            out[s.dof] += scale * s.stiffness_n_m * x[s.dof];
+            out[s.dof] += scale * s.stiffness_n_m * x(s.dof);
         }
     }
 

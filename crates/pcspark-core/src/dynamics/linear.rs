@@ -1,0 +1,175 @@
+//! Linearised cables (issue 9, `[simulation] linearised_cables = true`): the wire elements are
+//! linearised about the shape-found static equilibrium (material + geometric stiffness at the
+//! static tension, the tangent K₀ that K_eff is built from), so that only the droppers
+//! (slackening, exact geometry) and the contact stay nonlinear. The internal force is
+//!
+//! f_int(u) ≈ f_int(0) + K₀·u + Σ_droppers N_d(u),  N_d(u) = f_d(u) − f_d(0) − K_d0·(u_b − u_a),
+//!
+//! with f_d the exact dropper force (tension only). With the Rayleigh damping C = αM + βK₀ the
+//! stiffness and damping forces are one element pass, K₀·(u + β·u̇).
+//!
+//! Because everything but N_d and the contact is linear and K_eff is exactly its Jacobian, the
+//! residual after a modified-Newton update Δ (u ← u − Δ, (K_eff + k_s·G·Gᵀ)·Δ = r) is known
+//! without another pass over the elements:
+//!
+//! r(u − Δ) = N(u − Δ) − N(u) + Σ_p g_p·(P_p(u − Δ) − P_p(u) − [p active]·k_s·g_pᵀ(−Δ)),
+//!
+//! nonzero only at the droppers' and the contact points' degrees of freedom ([`Remainder`]).
+//! A step is then one element pass and one pair of triangular solves, plus a further (rare)
+//! solve whenever a dropper slackens or a head loses or regains contact so that the remainder
+//! exceeds the tolerance. The same stepping serves the vertical-plane model, which is linear
+//! apart from droppers and contact by construction.
+
+use super::element::BarState;
+use super::structure::Structure;
+
+/// One dropper's linearisation at the static state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct DropperBasis {
+    /// Index of the dropper in `Structure::bars`.
+    bar: usize,
+    /// Static force on its second node, N.
+    force0_n: [f64; 3],
+    /// Tangent block at the static state.
+    block: [[f64; 3]; 3],
+}
+
+/// The constant data of the linearised internal force.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Linearised {
+    /// f_int(0) per catenary degree of freedom, N.
+    static_force_n: Vec<f64>,
+    droppers: Vec<DropperBasis>,
+}
+
+impl Linearised {
+    /// Linearise `s` about u = 0; `dropper_bars` are the indices of the nonlinear bars and
+    /// `blocks` the tangent blocks of every bar at u = 0.
+    pub fn new(s: &Structure, dropper_bars: &[usize], blocks: &[[[f64; 3]; 3]]) -> Linearised {
+        let zero = vec![0.0; s.dofs()];
+        let mut static_force_n = vec![0.0; s.dofs()];
+        s.add_internal_force(&zero, &mut static_force_n);
+        let droppers = dropper_bars
+            .iter()
+            .map(|&bar| DropperBasis {
+                bar,
+                force0_n: force_vector(&bar_state(s, bar, &zero)),
+                block: blocks[bar],
+            })
+            .collect();
+        Linearised {
+            static_force_n,
+            droppers,
+        }
+    }
+
+    /// Number of nonlinear droppers (the length of a [`Remainder`]'s force record).
+    pub fn dropper_count(&self) -> usize {
+        self.droppers.len()
+    }
+
+    /// out += f_int(0) + K₀·(u + β·v) + Σ N_d(u) for the catenary (`blocks` the bar tangents
+    /// of K₀); each N_d is stored in `nonlinear` for [`Remainder::update`]. Returns the number
+    /// of slack droppers.
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_forces(
+        &self,
+        s: &Structure,
+        blocks: &[[[f64; 3]; 3]],
+        u: &[f64],
+        v: &[f64],
+        beta_s: f64,
+        nonlinear: &mut [[f64; 3]],
+        out: &mut [f64],
+    ) -> usize {
+        for (o, f) in out.iter_mut().zip(&self.static_force_n) {
+            *o += f;
+        }
+        s.add_tangent_product(blocks, |i| u[i] + beta_s * v[i], 1.0, out);
+        let mut slack = 0;
+        for (d, n) in self.droppers.iter().zip(nonlinear.iter_mut()) {
+            let (f, is_slack) = self.correction(s, d, u);
+            slack += usize::from(is_slack);
+            add_pair(s, d.bar, &f, out);
+            *n = f;
+        }
+        slack
+    }
+
+    /// N_d(u) on the dropper's second node, and whether it is slack.
+    fn correction(&self, s: &Structure, d: &DropperBasis, u: &[f64]) -> ([f64; 3], bool) {
+        let st = bar_state(s, d.bar, u);
+        let f = force_vector(&st);
+        let [a, b] = s.bars[d.bar].nodes;
+        let du: [f64; 3] = std::array::from_fn(|i| u[3 * b + i] - u[3 * a + i]);
+        let k = &d.block;
+        let out = std::array::from_fn(|i| {
+            f[i] - d.force0_n[i] - (k[i][0] * du[0] + k[i][1] * du[1] + k[i][2] * du[2])
+        });
+        (out, st.slack)
+    }
+}
+
+/// The residual left by a modified-Newton update of the linearised model (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Remainder {
+    /// N_d of every dropper at the current displacements.
+    pub nonlinear: Vec<[f64; 3]>,
+}
+
+impl Remainder {
+    /// Scratch for the droppers of `lin` (none for the exact model).
+    pub fn new(lin: Option<&Linearised>) -> Remainder {
+        Remainder {
+            nonlinear: vec![[0.0; 3]; lin.map_or(0, Linearised::dropper_count)],
+        }
+    }
+
+    /// Add N(u) − N(u_previous) into `r` (zero elsewhere) and record N(u); returns the number
+    /// of slack droppers.
+    pub fn update(&mut self, lin: &Linearised, s: &Structure, u: &[f64], r: &mut [f64]) -> usize {
+        let mut slack = 0;
+        for (d, n) in lin.droppers.iter().zip(self.nonlinear.iter_mut()) {
+            let (f, is_slack) = lin.correction(s, d, u);
+            slack += usize::from(is_slack);
+            let change = std::array::from_fn(|i| f[i] - n[i]);
+            add_pair(s, d.bar, &change, r);
+            *n = f;
+        }
+        slack
+    }
+
+    /// Largest |r| at the droppers' degrees of freedom that are not `fixed`, zeroing fixed ones.
+    pub fn worst(&self, lin: &Linearised, s: &Structure, fixed: &[bool], r: &mut [f64]) -> f64 {
+        let mut worst = 0.0f64;
+        for d in &lin.droppers {
+            for node in s.bars[d.bar].nodes {
+                for dof in 3 * node..3 * node + 3 {
+                    if fixed[dof] {
+                        r[dof] = 0.0;
+                    }
+                    worst = worst.max(r[dof].abs());
+                }
+            }
+        }
+        worst
+    }
+}
+
+fn bar_state(s: &Structure, bar: usize, u: &[f64]) -> BarState {
+    let [a, b] = s.bars[bar].nodes;
+    s.bars[bar].state(&s.position(u, a), &s.position(u, b))
+}
+
+fn force_vector(st: &BarState) -> [f64; 3] {
+    st.n.map(|n| st.force_n * n)
+}
+
+/// out[b] += f, out[a] −= f for the nodes a, b of `bar`.
+fn add_pair(s: &Structure, bar: usize, f: &[f64; 3], out: &mut [f64]) {
+    let [a, b] = s.bars[bar].nodes;
+    for i in 0..3 {
+        out[3 * a + i] -= f[i];
+        out[3 * b + i] += f[i];
+    }
+}
