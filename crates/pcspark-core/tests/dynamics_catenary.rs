@@ -479,7 +479,10 @@ fn linearised_cables_reproduce_the_exact_statistics() {
         o.iterations.iter().map(|&i| f64::from(i)).sum::<f64>() / o.iterations.len() as f64
     };
     let (ia, ib) = (mean_its(&a.1), mean_its(&b.1));
-    assert!(ib < ia - 0.5, "residual checks per step: exact {ia:.2}, linearised {ib:.2}");
+    assert!(
+        ib < ia - 0.5,
+        "residual checks per step: exact {ia:.2}, linearised {ib:.2}"
+    );
 }
 
 #[test]

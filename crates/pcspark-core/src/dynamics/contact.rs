@@ -25,18 +25,63 @@ pub struct ActiveContact {
     pub weights: [f64; 2],
 }
 
-/// Exact Newton treatment of the penalty contact on top of the constant factor of K_eff:
-/// (K + k_s·G Gᵀ)⁻¹ r by the Sherman–Morrison–Woodbury identity,
-/// x = y − Z·(I/k_s + GᵀZ)⁻¹·Gᵀy with y = K⁻¹r and Z = K⁻¹G. The columns K⁻¹e_d of the few
-/// degrees of freedom under the heads are cached, so a new one is solved only when a head
-/// enters a new element. The factor of K_eff is never touched.
+/// A slack dropper removed from K_eff for the Newton correction: the rank-one term
+/// −k·g·gᵀ with g = n₀ on its upper node and −n₀ on its lower one (n₀ its static direction,
+/// k = E·A/L₀ its axial stiffness), so that a slack dropper costs no extra iterations.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlackDropper {
+    /// Index of the dropper (the cache key of K⁻¹g).
+    pub dropper: usize,
+    /// (degree of freedom, coefficient) of g.
+    pub g: [(usize, f64); 6],
+    /// Axial stiffness removed, N/m.
+    pub stiffness_n_m: f64,
+}
+
+/// Key of a cached column K⁻¹b: a unit vector or a slack dropper's g.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Column {
+    Dof(usize),
+    Dropper(usize),
+}
+
+/// One rank-one term s·g·gᵀ of the update: g as (dof, coefficient) pairs and K⁻¹g as a
+/// combination of cached columns (key, coefficient, position in the cache).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Term {
+    stiffness: f64,
+    g: [(usize, f64); 6],
+    g_len: usize,
+    z: [(Column, f64, usize); 3],
+    z_len: usize,
+}
+
+impl Default for Term {
+    fn default() -> Self {
+        Term {
+            stiffness: 0.0,
+            g: [(0, 0.0); 6],
+            g_len: 0,
+            z: [(Column::Dof(0), 0.0, 0); 3],
+            z_len: 0,
+        }
+    }
+}
+
+/// Exact Newton treatment of the penalty contact (and of slack droppers) on top of the constant
+/// factor of K_eff: (K + Σ s_k·g_k g_kᵀ)⁻¹ r by the Sherman–Morrison–Woodbury identity,
+/// x = y − Z·(S⁻¹ + GᵀZ)⁻¹·Gᵀy with y = K⁻¹r and Z = K⁻¹G (s = k_s for a contact,
+/// g = e_head − w₀·e_a − w₁·e_b; s = −E·A/L₀ for a slack dropper). The columns K⁻¹e_d of the
+/// few degrees of freedom under the heads and K⁻¹g of the slack droppers are cached, so a new
+/// one is solved only when a head enters a new element or a dropper first slackens. The factor
+/// of K_eff is never touched.
 #[derive(Debug, Default)]
 pub struct ContactNewton {
-    cache: Vec<(usize, Vec<f64>)>,
+    cache: Vec<(Column, Vec<f64>)>,
     capacity: usize,
-    /// Scratch of [`Self::correct`] (no allocation once warm): Z's columns, the capacitance
+    /// Scratch of [`Self::correct`] (no allocation once warm): the terms, the capacitance
     /// matrix and its right-hand side.
-    cols: Vec<[(usize, f64); 3]>,
+    terms: Vec<Term>,
     s: Vec<f64>,
     rhs: Vec<f64>,
 }
@@ -50,10 +95,16 @@ impl ContactNewton {
         }
     }
 
-    /// Make sure K⁻¹e_dof is cached, most recently used last (an evicted column's storage is
-    /// reused).
-    fn ensure(&mut self, dof: usize, solve: &mut dyn FnMut(&mut [f64]), n: usize) {
-        if let Some(k) = self.cache.iter().position(|(d, _)| *d == dof) {
+    /// Make sure K⁻¹b is cached for `key` (b = e_dof, or `g` of a dropper), most recently used
+    /// last; an evicted column's storage is reused.
+    fn ensure(
+        &mut self,
+        key: Column,
+        g: &[(usize, f64)],
+        solve: &mut dyn FnMut(&mut [f64]),
+        n: usize,
+    ) {
+        if let Some(k) = self.cache.iter().position(|(c, _)| *c == key) {
             let hit = self.cache.remove(k);
             self.cache.push(hit);
             return;
@@ -65,74 +116,108 @@ impl ContactNewton {
         } else {
             vec![0.0; n]
         };
-        e[dof] = 1.0;
+        match key {
+            Column::Dof(d) => e[d] = 1.0,
+            Column::Dropper(_) => g.iter().for_each(|&(d, c)| e[d] += c),
+        }
         solve(&mut e);
-        self.cache.push((dof, e));
+        self.cache.push((key, e));
     }
 
-    /// Turn `y = K⁻¹r` (in place) into (K + k_s·G Gᵀ)⁻¹ r for the active contacts.
+    /// Turn `y = K⁻¹r` (in place) into (K + k_s·G Gᵀ − Σ k_d·g_d g_dᵀ)⁻¹ r for the active
+    /// contacts and the slack droppers.
     pub fn correct(
         &mut self,
         y: &mut [f64],
         contacts: &[ActiveContact],
         ks: f64,
+        slack: &[SlackDropper],
         solve: &mut dyn FnMut(&mut [f64]),
     ) {
-        let m = contacts.len();
+        let m = contacts.len() + slack.len();
         if m == 0 {
             return;
         }
         let n = y.len();
+        // Room for every column of this call: the ones just used are then the most recent and
+        // none is evicted before the capacitance matrix is built.
+        self.capacity = self.capacity.max(3 * contacts.len() + slack.len() + 2);
+        let mut terms = std::mem::take(&mut self.terms);
+        terms.clear();
         for c in contacts {
-            for d in [c.head_dof, c.wire_dofs[0], c.wire_dofs[1]] {
-                self.ensure(d, solve, n);
+            let dofs = [c.head_dof, c.wire_dofs[0], c.wire_dofs[1]];
+            let coefs = [1.0, -c.weights[0], -c.weights[1]];
+            let mut t = Term {
+                stiffness: ks,
+                g_len: 3,
+                z_len: 3,
+                ..Default::default()
+            };
+            for k in 0..3 {
+                t.g[k] = (dofs[k], coefs[k]);
+                t.z[k] = (Column::Dof(dofs[k]), coefs[k], 0);
+            }
+            terms.push(t);
+        }
+        terms.extend(slack.iter().map(|d| Term {
+            stiffness: -d.stiffness_n_m,
+            g: d.g,
+            g_len: 6,
+            z: [(Column::Dropper(d.dropper), 1.0, 0); 3],
+            z_len: 1,
+        }));
+        for t in &terms {
+            for &(key, _, _) in &t.z[..t.z_len] {
+                self.ensure(key, &t.g, solve, n);
             }
         }
-        // Columns of Z = K⁻¹G as (cache index, coefficient) triples; the 3m columns just used
-        // are the most recent ones and the capacity exceeds 3m, so none was evicted.
+        // Cache positions once every column is in (a hit moves its column to the end).
+        for t in &mut terms {
+            for z in &mut t.z[..t.z_len] {
+                z.2 = self
+                    .cache
+                    .iter()
+                    .position(|(c, _)| *c == z.0)
+                    .expect("cached above");
+            }
+        }
         let cache = &self.cache;
-        let idx = |d: usize| {
-            cache
-                .iter()
-                .position(|(x, _)| *x == d)
-                .expect("cached above")
+        let gt = |t: &Term, v: &dyn Fn(usize) -> f64| {
+            t.g[..t.g_len].iter().map(|&(d, c)| c * v(d)).sum::<f64>()
         };
-        self.cols.clear();
-        self.cols.extend(contacts.iter().map(|c| {
-            [
-                (idx(c.head_dof), 1.0),
-                (idx(c.wire_dofs[0]), -c.weights[0]),
-                (idx(c.wire_dofs[1]), -c.weights[1]),
-            ]
-        }));
-        let cols = &self.cols;
-        let gt = |c: &ActiveContact, v: &dyn Fn(usize) -> f64| {
-            v(c.head_dof) - c.weights[0] * v(c.wire_dofs[0]) - c.weights[1] * v(c.wire_dofs[1])
-        };
-        let z = |k: usize, d: usize| {
-            cols[k]
+        let z = |t: &Term, d: usize| {
+            t.z[..t.z_len]
                 .iter()
-                .map(|&(ci, coef)| coef * cache[ci].1[d])
+                .map(|&(_, coef, ci)| coef * cache[ci].1[d])
                 .sum::<f64>()
         };
         self.s.clear();
         self.s.resize(m * m, 0.0);
         self.rhs.clear();
         self.rhs.resize(m, 0.0);
-        for (j, cj) in contacts.iter().enumerate() {
-            self.rhs[j] = gt(cj, &|d| y[d]);
-            for k in 0..m {
-                self.s[j * m + k] = gt(cj, &|d| z(k, d)) + if j == k { 1.0 / ks } else { 0.0 };
+        for (j, tj) in terms.iter().enumerate() {
+            self.rhs[j] = gt(tj, &|d| y[d]);
+            for (k, tk) in terms.iter().enumerate() {
+                let diag = if j == k { 1.0 / tj.stiffness } else { 0.0 };
+                self.s[j * m + k] = gt(tj, &|d| z(tk, d)) + diag;
             }
         }
         solve_dense(&mut self.s, &mut self.rhs, m);
-        for k in 0..m {
-            let [(c0, w0), (c1, w1), (c2, w2)] = cols[k].map(|(ci, coef)| (ci, self.rhs[k] * coef));
-            let (z0, z1, z2) = (&cache[c0].1, &cache[c1].1, &cache[c2].1);
-            for (i, yi) in y.iter_mut().enumerate() {
-                *yi -= w0 * z0[i] + w1 * z1[i] + w2 * z2[i];
+        for (t, &f) in terms.iter().zip(&self.rhs) {
+            if t.z_len == 3 {
+                let [(c0, w0), (c1, w1), (c2, w2)] = t.z.map(|(_, coef, ci)| (ci, f * coef));
+                let (z0, z1, z2) = (&cache[c0].1, &cache[c1].1, &cache[c2].1);
+                for (((yi, a), b), c) in y.iter_mut().zip(z0).zip(z1).zip(z2) {
+                    *yi -= w0 * a + w1 * b + w2 * c;
+                }
+            } else {
+                let (_, coef, ci) = t.z[0];
+                for (yi, zi) in y.iter_mut().zip(&cache[ci].1) {
+                    *yi -= f * coef * zi;
+                }
             }
         }
+        self.terms = terms;
     }
 }
 
@@ -173,9 +258,16 @@ mod tests {
         assert!((penalty_force_n(5e4, 2e-3) - 100.0).abs() < 1e-12);
     }
 
-    /// The Woodbury update equals a direct solve of the updated dense matrix.
+    /// The Woodbury update equals a direct solve of the updated dense matrix: a contact
+    /// (+k_s·g gᵀ) alone, and with a slack dropper taken out (−k·g_d g_dᵀ).
     #[test]
     fn woodbury_matches_direct_solve() {
+        for with_dropper in [false, true] {
+            woodbury_case(with_dropper);
+        }
+    }
+
+    fn woodbury_case(with_dropper: bool) {
         let k = [
             [4.0, 1.0, 0.0, 0.0],
             [1.0, 3.0, 0.5, 0.0],
@@ -195,11 +287,26 @@ mod tests {
         let r = [1.0, -2.0, 0.5, 3.0];
         let mut y = r;
         kinv(&mut y);
+        let dropper = SlackDropper {
+            dropper: 0,
+            g: [(0, 0.6), (1, 0.8), (2, -0.6), (3, -0.8), (0, 0.0), (1, 0.0)],
+            stiffness_n_m: 0.9,
+        };
+        let slack = if with_dropper { vec![dropper] } else { vec![] };
         let mut cn = ContactNewton::new(1);
-        cn.correct(&mut y, &[c], ks, &mut |v| kinv(v));
+        cn.correct(&mut y, &[c], ks, &slack, &mut |v| kinv(v));
         let g = [0.0, -0.3, -0.7, 1.0];
+        let mut gd = [0.0; 4];
+        for &(d, c) in &dropper.g {
+            gd[d] += c;
+        }
+        let kd = if with_dropper {
+            dropper.stiffness_n_m
+        } else {
+            0.0
+        };
         let mut a: Vec<f64> = (0..16)
-            .map(|i| k[i / 4][i % 4] + ks * g[i / 4] * g[i % 4])
+            .map(|i| k[i / 4][i % 4] + ks * g[i / 4] * g[i % 4] - kd * gd[i / 4] * gd[i % 4])
             .collect();
         let mut x = r;
         solve_dense(&mut a, &mut x, 4);

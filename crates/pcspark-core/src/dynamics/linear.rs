@@ -20,6 +20,7 @@
 //! exceeds the tolerance. The same stepping serves the vertical-plane model, which is linear
 //! apart from droppers and contact by construction.
 
+use super::contact::SlackDropper;
 use super::element::BarState;
 use super::structure::Structure;
 
@@ -32,6 +33,10 @@ struct DropperBasis {
     force0_n: [f64; 3],
     /// Tangent block at the static state.
     block: [[f64; 3]; 3],
+    /// Static unit vector from the lower to the upper node.
+    direction: [f64; 3],
+    /// Axial stiffness E·A/L₀, N/m.
+    axial_n_m: f64,
 }
 
 /// The constant data of the linearised internal force.
@@ -51,10 +56,15 @@ impl Linearised {
         s.add_internal_force(&zero, &mut static_force_n);
         let droppers = dropper_bars
             .iter()
-            .map(|&bar| DropperBasis {
-                bar,
-                force0_n: force_vector(&bar_state(s, bar, &zero)),
-                block: blocks[bar],
+            .map(|&bar| {
+                let st = bar_state(s, bar, &zero);
+                DropperBasis {
+                    bar,
+                    force0_n: force_vector(&st),
+                    block: blocks[bar],
+                    direction: st.n,
+                    axial_n_m: s.bars[bar].ea_n / s.bars[bar].l0_m,
+                }
             })
             .collect();
         Linearised {
@@ -69,8 +79,8 @@ impl Linearised {
     }
 
     /// out += f_int(0) + K₀·(u + β·v) + Σ N_d(u) for the catenary (`blocks` the bar tangents
-    /// of K₀); each N_d is stored in `nonlinear` for [`Remainder::update`]. Returns the number
-    /// of slack droppers.
+    /// of K₀); each N_d and slack state is stored in `rem` for [`Remainder::update`]. Returns
+    /// the number of slack droppers.
     #[allow(clippy::too_many_arguments)]
     pub fn add_forces(
         &self,
@@ -79,7 +89,7 @@ impl Linearised {
         u: &[f64],
         v: &[f64],
         beta_s: f64,
-        nonlinear: &mut [[f64; 3]],
+        rem: &mut Remainder,
         out: &mut [f64],
     ) -> usize {
         for (o, f) in out.iter_mut().zip(&self.static_force_n) {
@@ -87,11 +97,12 @@ impl Linearised {
         }
         s.add_tangent_product(blocks, |i| u[i] + beta_s * v[i], 1.0, out);
         let mut slack = 0;
-        for (d, n) in self.droppers.iter().zip(nonlinear.iter_mut()) {
+        for (k, d) in self.droppers.iter().enumerate() {
             let (f, is_slack) = self.correction(s, d, u);
             slack += usize::from(is_slack);
             add_pair(s, d.bar, &f, out);
-            *n = f;
+            rem.nonlinear[k] = f;
+            rem.slack[k] = is_slack;
         }
         slack
     }
@@ -110,31 +121,83 @@ impl Linearised {
     }
 }
 
-/// The residual left by a modified-Newton update of the linearised model (module docs).
+/// The residual left by a modified-Newton update of the linearised model (module docs). A
+/// dropper slack at the start of an update is taken out of the Newton matrix as a rank-one
+/// Woodbury term −(E·A/L₀)·g·gᵀ ([`SlackDropper`]); its change −(E·A/L₀)·g·(gᵀΔ) enters the
+/// remainder.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Remainder {
     /// N_d of every dropper at the current displacements.
     pub nonlinear: Vec<[f64; 3]>,
+    /// Whether each dropper is slack at the current displacements.
+    slack: Vec<bool>,
+    /// The Woodbury terms of the slack droppers for the next update ([`Self::prepare`]).
+    pub terms: Vec<SlackDropper>,
+    /// gᵀΔ of every term in the last update.
+    applied: Vec<f64>,
 }
 
 impl Remainder {
     /// Scratch for the droppers of `lin` (none for the exact model).
     pub fn new(lin: Option<&Linearised>) -> Remainder {
+        let n = lin.map_or(0, Linearised::dropper_count);
         Remainder {
-            nonlinear: vec![[0.0; 3]; lin.map_or(0, Linearised::dropper_count)],
+            nonlinear: vec![[0.0; 3]; n],
+            slack: vec![false; n],
+            terms: Vec::new(),
+            applied: Vec::new(),
         }
     }
 
-    /// Add N(u) − N(u_previous) into `r` (zero elsewhere) and record N(u); returns the number
-    /// of slack droppers.
+    /// The Woodbury terms of the droppers slack now.
+    pub fn prepare(&mut self, lin: &Linearised, s: &Structure) {
+        self.terms.clear();
+        for (k, d) in lin.droppers.iter().enumerate() {
+            if self.slack[k] {
+                let [a, b] = s.bars[d.bar].nodes;
+                let n = d.direction;
+                let g = std::array::from_fn(|i| {
+                    if i < 3 {
+                        (3 * b + i, n[i])
+                    } else {
+                        (3 * a + i - 3, -n[i - 3])
+                    }
+                });
+                self.terms.push(SlackDropper {
+                    dropper: k,
+                    g,
+                    stiffness_n_m: d.axial_n_m,
+                });
+            }
+        }
+    }
+
+    /// Record gᵀΔ of every term for the update Δ just solved.
+    pub fn record_update(&mut self, delta: &[f64]) {
+        self.applied.clear();
+        self.applied.extend(
+            self.terms
+                .iter()
+                .map(|t| t.g.iter().map(|&(d, c)| c * delta[d]).sum::<f64>()),
+        );
+    }
+
+    /// Add N(u) − N(u_previous) and the slack terms' change into `r` (zero elsewhere) and record
+    /// N(u); returns the number of slack droppers.
     pub fn update(&mut self, lin: &Linearised, s: &Structure, u: &[f64], r: &mut [f64]) -> usize {
         let mut slack = 0;
-        for (d, n) in lin.droppers.iter().zip(self.nonlinear.iter_mut()) {
+        for (k, d) in lin.droppers.iter().enumerate() {
             let (f, is_slack) = lin.correction(s, d, u);
             slack += usize::from(is_slack);
-            let change = std::array::from_fn(|i| f[i] - n[i]);
+            let change = std::array::from_fn(|i| f[i] - self.nonlinear[k][i]);
             add_pair(s, d.bar, &change, r);
-            *n = f;
+            self.nonlinear[k] = f;
+            self.slack[k] = is_slack;
+        }
+        for (t, &gd) in self.terms.iter().zip(&self.applied) {
+            for &(dof, c) in &t.g {
+                r[dof] -= t.stiffness_n_m * gd * c;
+            }
         }
         slack
     }

@@ -219,7 +219,7 @@ impl Model {
 
     /// Residual M·a + C·v + f_int(u) − f_ext − f_contact into `r` (zero at fixed DOFs); returns
     /// the number of slack droppers. With the linearised internal force, the droppers'
-    /// nonlinear parts are stored in `nonlinear` (see [`super::linear`]).
+    /// nonlinear parts are stored in `remainder` (see [`super::linear`]).
     ///
     /// External forces beyond the constant load are added after the pantographs. In the
     /// linearised stepping a force that depends on u or v must also add its change over an
@@ -231,7 +231,7 @@ impl Model {
         forces: &mut [f64],
         r: &mut [f64],
         active: &mut Vec<ActiveContact>,
-        nonlinear: &mut [[f64; 3]],
+        remainder: &mut Remainder,
     ) -> usize {
         let n_cat = self.catenary.structure.dofs();
         let alpha = self.config.catenary.damping.alpha_1_s;
@@ -252,7 +252,7 @@ impl Model {
                 &st.u,
                 &st.v,
                 beta,
-                nonlinear,
+                remainder,
                 r_cat,
             ),
             None => {
@@ -431,7 +431,7 @@ impl<'m> Run<'m> {
             &mut forces,
             &mut residual,
             &mut active,
-            &mut remainder.nonlinear,
+            &mut remainder,
         );
         for (i, ai) in state.a.iter_mut().enumerate() {
             if !model.fixed[i] && model.mass_kg[i] > 0.0 {
@@ -502,14 +502,11 @@ impl<'m> Run<'m> {
     fn step_exact(&mut self) -> Result<()> {
         let m = self.model;
         let nm = m.newmark;
-        std::mem::swap(&mut self.previous, &mut self.state);
-        let t = self.previous.time_s + nm.dt_s;
-        self.state.time_s = t;
+        let t = self.begin_step();
         let (prev, st) = (&self.previous, &mut self.state);
         for &i in &m.free {
             st.u[i] = nm.predict(prev.u[i], prev.v[i], prev.a[i]);
         }
-        let tol = m.config.simulation.tolerance_n;
         for iteration in 1..=m.config.simulation.max_iterations {
             let (prev, st) = (&self.previous, &mut self.state);
             for &i in &m.free {
@@ -523,28 +520,15 @@ impl<'m> Run<'m> {
                 &mut self.forces,
                 &mut self.residual,
                 &mut self.active,
-                &mut [],
+                &mut self.remainder,
             );
-            let worst = m
-                .free
-                .iter()
-                .fold(0.0f64, |w, &i| w.max(self.residual[i].abs()));
-            check_finite(t, worst)?;
-            if worst <= tol {
-                self.output.slack_droppers.push(slack as u32);
-                self.record(iteration as u32);
+            if self.converged(t, self.largest_free_residual())? {
+                self.accept(slack, iteration);
                 return Ok(());
             }
-            self.chol.solve_in_place(&mut self.residual);
-            let chol = &mut self.chol;
-            self.contact_newton.correct(
-                &mut self.residual,
-                &self.active,
-                m.config.contact.stiffness_n_m,
-                &mut |v| chol.solve_in_place(v),
-            );
+            self.newton_correction();
             for &i in &m.free {
-                st.u[i] -= self.residual[i];
+                self.state.u[i] -= self.residual[i];
             }
         }
         Err(not_converged(t, m))
@@ -555,9 +539,7 @@ impl<'m> Run<'m> {
     fn step_linearised(&mut self, lin: &Linearised) -> Result<()> {
         let m = self.model;
         let nm = m.newmark;
-        std::mem::swap(&mut self.previous, &mut self.state);
-        let t = self.previous.time_s + nm.dt_s;
-        self.state.time_s = t;
+        let t = self.begin_step();
         let (prev, st) = (&self.previous, &mut self.state);
         for &i in &m.free {
             let u = nm.predict(prev.u[i], prev.v[i], prev.a[i]);
@@ -572,31 +554,20 @@ impl<'m> Run<'m> {
             &mut self.forces,
             &mut self.residual,
             &mut self.active,
-            &mut self.remainder.nonlinear,
+            &mut self.remainder,
         );
-        let mut worst = m
-            .free
-            .iter()
-            .fold(0.0f64, |w, &i| w.max(self.residual[i].abs()));
-        let tol = m.config.simulation.tolerance_n;
+        let mut worst = self.largest_free_residual();
         let s = &m.catenary.structure;
+        let (ca, cv) = (nm.mass_coef(), nm.damping_coef());
         for iteration in 1..=m.config.simulation.max_iterations {
-            check_finite(t, worst)?;
-            if worst <= tol {
-                self.output.slack_droppers.push(slack as u32);
-                self.record(iteration as u32);
+            if self.converged(t, worst)? {
+                self.accept(slack, iteration);
                 return Ok(());
             }
-            self.chol.solve_in_place(&mut self.residual);
-            let chol = &mut self.chol;
-            self.contact_newton.correct(
-                &mut self.residual,
-                &self.active,
-                m.config.contact.stiffness_n_m,
-                &mut |v| chol.solve_in_place(v),
-            );
+            self.remainder.prepare(lin, s);
+            self.newton_correction();
+            self.remainder.record_update(&self.residual);
             let st = &mut self.state;
-            let (ca, cv) = (nm.mass_coef(), nm.gamma / (nm.beta * nm.dt_s));
             for &i in &m.free {
                 let d = self.residual[i];
                 st.u[i] -= d;
@@ -616,6 +587,47 @@ impl<'m> Run<'m> {
             worst = worst.max(m.contact_worst(&st.u, t, &mut self.residual));
         }
         Err(not_converged(t, m))
+    }
+
+    /// Save the state as the previous one and advance the time; returns the new time, s.
+    fn begin_step(&mut self) -> f64 {
+        std::mem::swap(&mut self.previous, &mut self.state);
+        self.state.time_s = self.previous.time_s + self.model.newmark.dt_s;
+        self.state.time_s
+    }
+
+    /// Largest |residual| at a free degree of freedom, N.
+    fn largest_free_residual(&self) -> f64 {
+        self.model
+            .free
+            .iter()
+            .fold(0.0f64, |w, &i| w.max(self.residual[i].abs()))
+    }
+
+    /// `true` when `worst_n` is within the tolerance; an error when it is not finite.
+    fn converged(&self, t_s: f64, worst_n: f64) -> Result<bool> {
+        check_finite(t_s, worst_n)?;
+        Ok(worst_n <= self.model.config.simulation.tolerance_n)
+    }
+
+    /// The residual in place becomes the Newton correction: the solve with K_eff and the
+    /// Woodbury terms of the active contacts and the slack droppers.
+    fn newton_correction(&mut self) {
+        self.chol.solve_in_place(&mut self.residual);
+        let chol = &mut self.chol;
+        self.contact_newton.correct(
+            &mut self.residual,
+            &self.active,
+            self.model.config.contact.stiffness_n_m,
+            &self.remainder.terms,
+            &mut |v| chol.solve_in_place(v),
+        );
+    }
+
+    /// Accept the step: record it with its number of residual checks.
+    fn accept(&mut self, slack: usize, iterations: usize) {
+        self.output.slack_droppers.push(slack as u32);
+        self.record(iterations as u32);
     }
 
     /// Record the converged state of a step taken with `iterations` residual checks.
@@ -692,7 +704,7 @@ mod tests {
         let mut run = Run::new(&model).unwrap();
         let mut r = vec![0.0; model.dofs()];
         let (mut forces, mut active) = (vec![0.0; 1], Vec::new());
-        let mut nonlinear = run.remainder.nonlinear.clone();
+        let mut remainder = run.remainder.clone();
         let (mut solves, mut slack) = (0, 0);
         for _ in 0..300 {
             run.step().unwrap();
@@ -705,7 +717,7 @@ mod tests {
                 &mut forces,
                 &mut r,
                 &mut active,
-                &mut nonlinear,
+                &mut remainder,
             );
             let worst = r.iter().fold(0.0f64, |w, x| w.max(x.abs()));
             assert!(
