@@ -36,12 +36,17 @@ CASES = [
 ]
 
 
-def run_case(name: str, speed_kmh: float, overrides) -> tuple[float, dict, int, float]:
-    t0 = time.perf_counter()
+def run_case(name: str, speed_kmh: float, overrides) -> tuple[float, float, dict, int, float]:
+    t0, c0 = time.perf_counter(), time.process_time()
     res = pcspark.simulate(name, speed_kmh, overrides=overrides)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     steps = res.steps.height - 1
-    return wall, res.info, steps, float(res.steps["iterations"][1:].mean())
+    return wall, cpu, res.info, steps, float(res.steps["iterations"][1:].mean())
+
+
+def span(values: list[float], fmt: str = "{:.2f}") -> str:
+    lo, hi = min(values), max(values)
+    return fmt.format(lo) if len(values) == 1 else f"{fmt.format(lo)}–{fmt.format(hi)}"
 
 
 def main() -> None:
@@ -49,28 +54,31 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=1, help="runs per case (range printed)")
     ap.add_argument("--skip-exact", action="store_true", help="leave out the exact-cable baselines")
     args = ap.parse_args()
-    print(f"one core, {args.repeat} run(s) per case; ratio = simulated s / wall s (wall includes building the model)")
-    print(f"{'case':36s} {'DOFs':>6s} {'steps':>6s} {'it/step':>7s} {'wall (s)':>13s} {'× real time':>13s} {'× target':>11s}")
+    print(f"one core, {args.repeat} run(s) per case; ratio = simulated s / wall s (wall includes building the model);")
+    print("CPU: the same with the process's CPU time (on a shared machine, closer to a quiet core's wall time)")
+    print(f"{'case':36s} {'DOFs':>6s} {'steps':>6s} {'it/step':>7s} {'wall (s)':>12s} {'× real time':>12s} {'× target':>11s} {'CPU (s)':>12s} {'CPU × real':>11s} {'CPU × tgt':>10s}")
     best_2018 = {}
     for label, name, v, overrides, target in CASES:
         if args.skip_exact and overrides is EXACT:
             continue
-        walls = []
+        walls, cpus = [], []
         for _ in range(args.repeat):
-            wall, info, steps, its = run_case(name, v, overrides)
+            wall, cpu, info, steps, its = run_case(name, v, overrides)
             walls.append(wall)
-        lo, hi = min(walls), max(walls)
+            cpus.append(cpu)
         sim = info["simulated_s"]
-        ratio = f"{sim / hi:.2f}–{sim / lo:.2f}" if args.repeat > 1 else f"{sim / lo:.2f}"
-        tgt = ""
-        if target is not None:
-            tgt = f"{sim / hi / target:.2f}–{sim / lo / target:.2f}" if args.repeat > 1 else f"{sim / lo / target:.2f}"
-        wall_s = f"{lo:.2f}–{hi:.2f}" if args.repeat > 1 else f"{lo:.2f}"
-        print(f"{label:36s} {info['dofs']:6d} {steps:6d} {its:7.2f} {wall_s:>13s} {ratio:>13s} {tgt:>11s}")
+        ratio = [sim / w for w in walls]
+        cpu_ratio = [sim / c for c in cpus]
+        tgt = span([r / target for r in ratio]) if target else ""
+        cpu_tgt = span([r / target for r in cpu_ratio]) if target else ""
+        print(
+            f"{label:36s} {info['dofs']:6d} {steps:6d} {its:7.2f} {span(walls):>12s} {span(ratio):>12s} {tgt:>11s} "
+            f"{span(cpus):>12s} {span(cpu_ratio):>11s} {cpu_tgt:>10s}"
+        )
         if name == "en50318_2018":
-            best_2018[label] = lo
-    for label, wall in best_2018.items():
-        print(f"runs per core-hour of the 2018 case ({label}): {3600.0 / wall:.0f}")
+            best_2018[label] = (min(walls), min(cpus))
+    for label, (wall, cpu) in best_2018.items():
+        print(f"runs per core-hour of the 2018 case ({label}): {3600.0 / wall:.0f} (wall), {3600.0 / cpu:.0f} (CPU)")
 
 
 if __name__ == "__main__":

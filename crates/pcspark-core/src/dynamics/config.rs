@@ -198,9 +198,11 @@ pub struct SimulationConfig {
     /// statistics agree with the 3-D model to second order in the wire slopes (docs/dynamics.md).
     #[serde(default)]
     pub vertical_plane: bool,
-    /// Linearised cables (default `false`: geometrically exact cable elements): the wire
-    /// elements linearised about the static equilibrium, droppers and contact nonlinear, one
-    /// element pass and one solve per step ([`super::linear`], docs/dynamics.md).
+    /// Linearised cables (default `false`: the geometrically exact cable elements, the
+    /// reference): the wire elements linearised about the static equilibrium, droppers and
+    /// contact nonlinear, one element pass and one solve per step ([`super::linear`]). 2.0–2.5×
+    /// faster; within the issue 9 tolerances on the 2002 cases, not on every 2018 one (up to
+    /// 1.7 N on an actual extreme, 0.8 % on σ 5–20 Hz of a trailing pantograph: docs/dynamics.md).
     #[serde(default)]
     pub linearised_cables: bool,
 }
