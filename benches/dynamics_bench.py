@@ -3,12 +3,12 @@
 For each target (EN 50318:2002 at 300 km/h and EN 50318:2018 at 320 km/h in the default 3-D model,
 and the 2002 case with ``vertical_plane = true``) it prints the simulated seconds per wall second,
 the ratio to the target, DOFs, steps and residual checks per step, and the runs per core-hour of
-the 2018 case; the geometrically exact cable elements (``linearised_cables = false``) run as the
-baseline in the same process. One thread (RAYON_NUM_THREADS=1); ``--repeat`` runs every case
+the 2018 case; the options (``linearised_cables = true``; the default is the geometrically exact
+element) run beside the default in the same process. One thread (RAYON_NUM_THREADS=1); ``--repeat`` runs every case
 several times and prints the range (the development machine is shared: the best figure is the
 quietest, the range shows the noise).
 
-    python benches/dynamics_bench.py [--repeat 3] [--skip-exact]
+    python benches/dynamics_bench.py [--repeat 3]
 """
 
 from __future__ import annotations
@@ -21,18 +21,17 @@ os.environ.setdefault("RAYON_NUM_THREADS", "1")
 
 import pcspark  # noqa: E402
 
-EXACT = {"simulation": {"linearised_cables": False}}
 LINEAR = {"simulation": {"linearised_cables": True}}
 PLANE = {"simulation": {"vertical_plane": True}}
 
-#: (label, example, speed km/h, overrides, target in simulated s per wall s or None).
+#: (label, example, speed km/h, overrides, target in simulated s per wall s). The default rows
+#: (geometrically exact cables) are the baseline the options are compared with in this process.
 CASES = [
-    ("2002 @ 300, 3-D default", "en50318_2002", 300.0, None, 1.0),
-    ("2018 @ 320, 3-D default", "en50318_2018", 320.0, None, 0.8),
+    ("2002 @ 300, 3-D default (exact)", "en50318_2002", 300.0, None, 1.0),
+    ("2018 @ 320, 3-D default (exact)", "en50318_2018", 320.0, None, 0.8),
     ("2002 @ 300, vertical_plane", "en50318_2002", 300.0, PLANE, 5.0),
-    ("2002 @ 300, 3-D linearised cables", "en50318_2002", 300.0, LINEAR, None),
-    ("2002 @ 300, 3-D exact cables", "en50318_2002", 300.0, EXACT, None),
-    ("2018 @ 320, 3-D exact cables", "en50318_2018", 320.0, EXACT, None),
+    ("2002 @ 300, 3-D linearised cables", "en50318_2002", 300.0, LINEAR, 1.0),
+    ("2018 @ 320, 3-D linearised cables", "en50318_2018", 320.0, LINEAR, 0.8),
 ]
 
 
@@ -52,15 +51,12 @@ def span(values: list[float], fmt: str = "{:.2f}") -> str:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=1, help="runs per case (range printed)")
-    ap.add_argument("--skip-exact", action="store_true", help="leave out the exact-cable baselines")
     args = ap.parse_args()
     print(f"one core, {args.repeat} run(s) per case; ratio = simulated s / wall s (wall includes building the model);")
     print("CPU: the same with the process's CPU time (on a shared machine, closer to a quiet core's wall time)")
     print(f"{'case':36s} {'DOFs':>6s} {'steps':>6s} {'it/step':>7s} {'wall (s)':>12s} {'× real time':>12s} {'× target':>11s} {'CPU (s)':>12s} {'CPU × real':>11s} {'CPU × tgt':>10s}")
     best_2018 = {}
     for label, name, v, overrides, target in CASES:
-        if args.skip_exact and overrides is EXACT:
-            continue
         walls, cpus = [], []
         for _ in range(args.repeat):
             wall, cpu, info, steps, its = run_case(name, v, overrides)
