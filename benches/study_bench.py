@@ -64,6 +64,31 @@ def scaling_wall(cases: list[dict], workers: int) -> tuple[pl.DataFrame, float]:
         return table, time.perf_counter() - start
 
 
+def chain_scaling(n_cases: int) -> dict:
+    """Cases of the chain, each with its own dynamics run (a [vary] over the speed, quick
+    numerics), with workers = 1 and 2 in fresh directories: cases per hour and their ratio."""
+    from pcspark.study import run_study
+
+    study = {
+        "base": {"catenary": "en50318_2002", "dynamics_overrides": CHAIN_NUMERICS, "repetitions": 20, "seed": 1},
+        "vary": {"speed_kmh": [250.0 + 5.0 * i for i in range(n_cases)]},
+    }
+    walls, tables = {}, {}
+    for workers in (1, 2):
+        with tempfile.TemporaryDirectory() as tmp:
+            start = time.perf_counter()
+            tables[workers] = run_study(study, out=Path(tmp), workers=workers)
+            walls[workers] = time.perf_counter() - start
+    drop = [c for c in tables[1].columns if c.endswith("wall_s")]
+    return {
+        "cases": n_cases,
+        "mean_dynamics_s": float(tables[1]["dynamics_wall_s"].mean()),
+        "cases_per_hour": {w: n_cases / walls[w] * 3600 for w in walls},
+        "ratio_2_over_1": walls[1] / walls[2],
+        "same_table": tables[1].drop(drop).equals(tables[2].drop(drop)),
+    }
+
+
 def plain_pool_wall(cases: list[dict], workers: int) -> float:
     """The same cases on a bare ProcessPoolExecutor (spawned, no store): what the machine gives."""
     import multiprocessing
@@ -124,52 +149,44 @@ def spark_only(n_cases: int, workers: int | None) -> dict:
 CHAIN_NUMERICS = {"simulation": {"vertical_plane": True, "dt_s": 0.001, "element_length_m": 0.5}}
 
 
-def chain_saltelli(n: int, directory: Path) -> dict:
+def chain_saltelli(n: int, directory: Path, places=("local", "dask")) -> dict:
     """The issue's Saltelli study over five chain parameters, run locally (2 workers) and on a
     local Dask cluster of 2 worker processes; the two tables compared (wall_s aside)."""
     from dask.distributed import Client, LocalCluster
 
     from pcspark.study import run_study
-    from pcspark.study.schema import CASE_KEYS
     from pcspark.study.sensitivity import analyse, figure
 
-    spots = next((k for k in ("spots_mean", "n_spots_mean", "a_spot_mean") if k in CASE_KEYS), None)
     parameters = {
         "speed_kmh": {"distribution": "uniform", "low": 250.0, "high": 320.0},
         "irregularity_amplitude_m": {"distribution": "uniform", "low": 0.0, "high": 0.0015},
         "current": {"distribution": "uniform", "low": 100.0, "high": 400.0},
         "hardness_pa": {"distribution": "normal", "mean": 360e6, "std": 20e6},
-        # The a-spot mean when the case schema has it; else the eq. 7 coefficient μ stands in.
-        spots or "mu": {"distribution": "uniform", "low": 9.0, "high": 14.0} if spots else {"distribution": "uniform", "low": 0.7, "high": 1.0},
+        "spots_mean": {"distribution": "uniform", "low": 9.0, "high": 14.0},
     }
     study = {
         "base": {"catenary": "en50318_2002", "dynamics_overrides": CHAIN_NUMERICS, "repetitions": 20, "seed": 1},
         "sampling": {"method": "saltelli", "n": n, "seed": 7, "parameters": parameters},
     }
     timings, tables = {}, {}
-    for where in ("local", "dask"):
+    for where in places:
         out = directory / where
-        out.mkdir(parents=True)
-        cwd = os.getcwd()
-        os.chdir(out)  # a study given as a mapping writes its plan to the working directory
-        try:
-            start = time.perf_counter()
-            if where == "local":
-                tables[where] = run_study(study, out=out, workers=2)
-            else:
-                with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, Client(cluster) as client:
-                    tables[where] = run_study(study, out=out, client=client)
-            timings[where] = time.perf_counter() - start
-        finally:
-            os.chdir(cwd)
+        out.mkdir(parents=True, exist_ok=True)
+        start = time.perf_counter()
+        if where == "local":
+            tables[where] = run_study(study, out=out, workers=2)
+        else:
+            with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, Client(cluster) as client:
+                tables[where] = run_study(study, out=out, client=client)
+        timings[where] = time.perf_counter() - start
     result = analyse(directory / "local")
     figure(result).savefig(directory / "sensitivity.png", dpi=120)
-    drop = [c for c in ("wall_s",) if c in tables["local"].columns]
+    drop = [c for c in tables["local"].columns if c.endswith("wall_s")]  # timings differ, nothing else may
     return {
         "cases": tables["local"].height,
-        "fifth_parameter": spots or "mu (the case schema has no a-spot mean)",
         "wall_s": timings,
-        "same_table": tables["local"].drop(drop).equals(tables["dask"].drop(drop)),
+        "same_table": tables["local"].drop(drop).equals(tables["dask"].drop(drop)) if "dask" in tables else None,
+        "timing_columns_ignored": drop,
         "sensitivity": result,
     }
 
@@ -180,7 +197,9 @@ def main() -> None:
     parser.add_argument("--case-s", type=float, default=0.5, help="wall time of one scaling case (s)")
     parser.add_argument("--spark-cases", type=int, default=10_000)
     parser.add_argument("--skip-scaling", action="store_true")
+    parser.add_argument("--chain-scaling", type=int, metavar="N", help="also N chain cases (one dynamics run each) with 1 and 2 workers")
     parser.add_argument("--chain", type=int, metavar="N", help="also the Saltelli study of the chain with n = N (a power of two)")
+    parser.add_argument("--chain-local-only", action="store_true", help="the chain study locally only (no Dask run)")
     parser.add_argument("--chain-dir", type=Path, help="where the chain study goes (default: a temporary directory)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
@@ -205,10 +224,12 @@ def main() -> None:
             "ratio_bare_pool_2_over_1": walls[1] / bare,
             "same_table": same,
         }
+    if args.chain_scaling:
+        out["chain_scaling"] = chain_scaling(args.chain_scaling)
     out["spark_only"] = spark_only(args.spark_cases, None)
     if args.chain:
         directory = args.chain_dir or Path(tempfile.mkdtemp(prefix="pcspark_chain_saltelli_"))
-        out["chain"] = chain_saltelli(args.chain, directory)
+        out["chain"] = chain_saltelli(args.chain, directory, ("local",) if args.chain_local_only else ("local", "dask"))
         out["chain"]["directory"] = str(directory)
     out["load_avg_after"] = os.getloadavg()
     if args.json:
@@ -224,6 +245,12 @@ def main() -> None:
         print(f"  ratio 2/1 = {s['ratio_2_over_1']:.2f} with the start-up, {s['ratio_2_over_1_after_start_up']:.2f} after it "
               f"(the steady rate of a long study; target ≥ 1.7); same table: {s['same_table']}")
         print(f"  a bare 2-process pool on the same cases (no store): ratio {s['ratio_bare_pool_2_over_1']:.2f} — what the machine gave")
+    if "chain_scaling" in out:
+        s = out["chain_scaling"]
+        print(f"chain scaling: {s['cases']} cases, one dynamics run each ({s['mean_dynamics_s']:.1f} s on one worker)")
+        for w, rate in s["cases_per_hour"].items():
+            print(f"  workers = {w}: {rate:8.0f} cases/hour")
+        print(f"  ratio 2/1 = {s['ratio_2_over_1']:.2f} (target ≥ 1.7); same table: {s['same_table']}")
     p = out["spark_only"]
     print(
         f"spark-only: {p['cases']} cases in {p['wall_s']:.1f} s on {p['workers']} workers "
@@ -231,8 +258,9 @@ def main() -> None:
     )
     if "chain" in out:
         c = out["chain"]
-        print(f"chain Saltelli: {c['cases']} cases (fifth parameter: {c['fifth_parameter']}); local 2 workers {c['wall_s']['local']:.0f} s, "
-              f"Dask LocalCluster 2 processes {c['wall_s']['dask']:.0f} s; same table: {c['same_table']}; in {c['directory']}")
+        dask = f"Dask LocalCluster 2 processes {c['wall_s']['dask']:.0f} s; " if "dask" in c["wall_s"] else ""
+        print(f"chain Saltelli: {c['cases']} cases; local 2 workers {c['wall_s']['local']:.0f} s, "
+              f"{dask}same table: {c['same_table']}; in {c['directory']}")
         for p in c["sensitivity"]["parameters"]:
             print(f"  {p['name']:26} S1 {p['s1']:7.3f} ± {p['s1_conf']:.3f}   ST {p['st']:7.3f} ± {p['st_conf']:.3f}")
 
