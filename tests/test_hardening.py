@@ -248,3 +248,16 @@ def test_to_toml_needs_a_mapping(value):
 def test_voltage_margin_extremes_found_by_the_fuzzer(kw, name):
     with pytest.raises(ParameterError, match=name):
         pcspark.voltage_margin(**kw)
+
+
+def test_study_size_is_checked_before_its_cases_are_built():
+    """A [vary] product, a [[case]] list or a [sampling] plan beyond the study limit is refused
+    with the limit in the message, without building the cases (issue 11: sizes before allocation)."""
+    from pcspark.study.schema import MAX_CASES, study_cases
+
+    vary = {"current": [100.0 + i for i in range(1000)], "seed": list(range(1001))}
+    with pytest.raises(pcspark.ConfigError, match=rf"vary: .*1001000 cases: allowed at most {MAX_CASES}"):
+        study_cases({"base": {}, "vary": vary})
+    sampling = {"method": "saltelli", "n": 2**40, "parameters": {"current": {"distribution": "uniform", "low": 1.0, "high": 2.0}}}
+    with pytest.raises(pcspark.ConfigError, match=r"sampling.n: .* cases: allowed at most"):
+        study_cases({"base": {}, "sampling": sampling})

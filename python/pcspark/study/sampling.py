@@ -44,6 +44,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ConfigError
+from .schema import check_case_count
 
 METHODS = ("grid", "random", "lhs", "sobol", "saltelli", "morris")
 PLAN_FILE = "plan.json"
@@ -160,7 +161,20 @@ def _parse(sampling) -> tuple[str, int, int, list[_Parameter], dict]:
     }
     if not isinstance(options["second_order"], bool):
         raise ConfigError(f"sampling.second_order = {options['second_order']!r}: expected true or false")
+    check_case_count("sampling.n", _case_count(method, n, parameters, options))
     return method, n, seed, parameters, options
+
+
+def _case_count(method: str, n: int, parameters: list[_Parameter], options: dict) -> int:
+    """Number of points the plan will have, computed before any is generated."""
+    d = len(parameters)
+    if method == "grid":
+        return math.prod(len(p.values) if p.kind == "choice" else n for p in parameters)
+    if method == "saltelli":
+        return n * (2 * d + 2 if options["second_order"] else d + 2)
+    if method == "morris":
+        return n * (d + 1)
+    return n
 
 
 def _qmc_engine(cls, d: int, seed: int):

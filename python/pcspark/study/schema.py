@@ -177,6 +177,16 @@ def validate_case(case: Mapping, path: str = "case") -> dict:
     return dict(case)
 
 
+#: Most cases one study may hold (the store and the results table were checked at 1e5 cases).
+MAX_CASES = 1_000_000
+
+
+def check_case_count(path: str, count: int) -> None:
+    """A study's size is checked before its cases are built."""
+    if count > MAX_CASES:
+        raise ConfigError(f"{path}: the study would have {count} cases: allowed at most {MAX_CASES}")
+
+
 def _vary_cases(base: dict, vary: Mapping) -> list[dict]:
     for name, values in vary.items():
         if name not in CASE_KEYS:
@@ -188,6 +198,7 @@ def _vary_cases(base: dict, vary: Mapping) -> list[dict]:
         for i, v in enumerate(values):
             _check_item(f"vary.{name}[{i}]", name, v, base)
     names = list(vary)
+    check_case_count("vary", math.prod(len(vary[n]) for n in names))
     return [{**base, **dict(zip(names, combo))} for combo in itertools.product(*(vary[n] for n in names))]
 
 
@@ -217,6 +228,7 @@ def study_cases(study: Mapping, plan_dir: Path | None = None) -> list[dict]:
         cases = study["case"]
         if not isinstance(cases, list) or not cases:
             raise ConfigError("case: expected a non-empty array of tables ([[case]])")
+        check_case_count("case", len(cases))
         return [validate_case({**base, **validate_case(c, f"case[{i}]")}, f"case[{i}]") for i, c in enumerate(cases)]
     if "sampling" in study:
         return _sampling_cases(study["sampling"], base, plan_dir or Path.cwd())
