@@ -11,7 +11,7 @@ import pytest
 from click.testing import CliRunner
 
 import pcspark
-from pcspark import ConfigError, ParameterError, ShapeError, dynamics, wind
+from pcspark import ConfigError, ParameterError, ShapeError, dynamics, study, wind
 from pcspark.cli import main
 
 CFG = dynamics.example_config("en50318_2018")
@@ -261,3 +261,23 @@ def test_study_size_is_checked_before_its_cases_are_built():
     sampling = {"method": "saltelli", "n": 2**40, "parameters": {"current": {"distribution": "uniform", "low": 1.0, "high": 2.0}}}
     with pytest.raises(pcspark.ConfigError, match=r"sampling.n: .* cases: allowed at most"):
         study_cases({"base": {}, "sampling": sampling})
+
+
+@pytest.mark.parametrize(
+    "call, error",
+    [
+        (lambda: study.current_table([100.0, 120.0], [300.0]), ShapeError),
+        (lambda: study.current_table([100.0, 120.0], {"T5": "300"}), ShapeError),
+        (lambda: study.current_table("abc", {"T5": 300.0}), ShapeError),
+        (lambda: study.rescale_force([100.0, 120.0], "90"), ShapeError),
+        (lambda: study.rescale_force([], 90.0), ParameterError),
+        (lambda: study.rescale_force([100.0, np.nan], 90.0), ParameterError),
+        (lambda: study.kernel_consistency({0.001: [100.0, 120.0]}), ParameterError),
+        (lambda: study.kernel_consistency([100.0, 120.0], table=["table3"]), ParameterError),
+        (lambda: study.kernel_consistency([[100.0], [120.0]]), ShapeError),
+    ],
+)
+def test_paper_table_helpers_name_their_arguments(call, error):
+    """The study/tables.py helpers answer bad arguments with pcspark's ValueError/TypeError subclasses."""
+    with pytest.raises(error):
+        call()

@@ -18,12 +18,14 @@ run or a measurement; the irregularity and wind studies of Tables 3 and 5 vary t
 from __future__ import annotations
 
 import functools
+from collections.abc import Mapping
 from statistics import NormalDist
 
 import numpy as np
 import polars as pl
 
-from ..errors import ParameterError
+from .._arrays import real, series
+from ..errors import ParameterError, ShapeError
 from ..materials import strip_resistivity, wire_materials
 from ..spark import SpotCounts, contact_resistance, spark_rate, spot_temperature
 from .paper import (
@@ -87,11 +89,14 @@ def material_table(force_n, current_a, *, materials=None, repetitions: int = 20,
 
 def current_table(force_n, state_currents_a: dict[str, float], *, repetitions: int = 20, seed: int = 0, **kwargs) -> pl.DataFrame:
     """η at the mean current of each operating state, the force series held fixed (Table 6)."""
-    force = np.asarray(force_n, dtype=float)
+    force = series("force_n", force_n)
+    if not isinstance(state_currents_a, Mapping):
+        raise ShapeError(f"state_currents_a must map state names to currents in A, got {type(state_currents_a).__name__}")
     rows = []
     for state, current in state_currents_a.items():
-        r = spark_rate(force, np.full(force.size, float(current)), repetitions=repetitions, seed=seed, **kwargs)
-        rows.append({"state": state, "mean_current_a": float(current), **_row(r)})
+        i = real(f"state_currents_a[{state!r}]", current, "A")
+        r = spark_rate(force, np.full(force.size, i), repetitions=repetitions, seed=seed, **kwargs)
+        rows.append({"state": state, "mean_current_a": i, **_row(r)})
     return pl.DataFrame(rows)
 
 
@@ -266,7 +271,10 @@ def rescale_force(force_n, target_std_n: float) -> np.ndarray:
     Not clipped: samples that become ≤ 0 are a loss of contact, which the spark kernel counts as
     a spark (an arc), exactly as it treats a negative force from the dynamics.
     """
-    force = np.asarray(force_n, dtype=float)
+    force = series("force_n", force_n)
+    if not (force.size and np.isfinite(force).all()):
+        raise ParameterError(f"force_n must be a non-empty series of finite forces in N ({force.size} samples given)")
+    target_std_n = real("target_std_n", target_std_n, "N")
     std = float(np.std(force))
     if not (np.isfinite(target_std_n) and target_std_n >= 0):
         raise ParameterError(f"target_std_n = {target_std_n} N is out of range: allowed [0, inf) N")
@@ -297,14 +305,17 @@ def kernel_consistency(
     is the η eq. 9 would give: a row far from ``paper_eta`` means the difference is not the
     dynamics' σ alone (mean force, shape of the distribution, or the paper's kernel).
     """
-    if table not in _KERNEL_TABLES:
+    if not isinstance(table, str) or table not in _KERNEL_TABLES:
         raise ParameterError(f"table = {table!r} is not one of {', '.join(_KERNEL_TABLES)}")
     key, paper = _KERNEL_TABLES[table]
     rows = []
     for case, (paper_std, paper_eta) in paper.items():
-        force = np.asarray(force_n[case] if isinstance(force_n, dict) else force_n, dtype=float)
+        name = f"force_n[{case!r}]" if isinstance(force_n, Mapping) else "force_n"
+        if isinstance(force_n, Mapping) and case not in force_n:
+            raise ParameterError(f"force_n has no series for {case!r}; the {table} cases are {', '.join(map(str, paper))}")
+        force = series(name, force_n[case] if isinstance(force_n, Mapping) else force_n)
         scaled = rescale_force(force, paper_std)
-        r = spark_rate(scaled, np.full(scaled.size, float(current_a)), hardness_pa=hardness_pa,
+        r = spark_rate(scaled, np.full(scaled.size, real("current_a", current_a, "A")), hardness_pa=hardness_pa,
                        repetitions=repetitions, seed=seed, **kwargs)
         rows.append({key: case, "paper_std_n": paper_std, "paper_eta": paper_eta, "mean_n": float(force.mean()),
                      "std_n": float(force.std()), **_row(r)})
