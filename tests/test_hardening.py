@@ -281,3 +281,12 @@ def test_paper_table_helpers_name_their_arguments(call, error):
     """The study/tables.py helpers answer bad arguments with pcspark's ValueError/TypeError subclasses."""
     with pytest.raises(error):
         call()
+
+
+def test_window_touching_the_default_end_names_the_window_key():
+    """A window ending one span before the line's end leaves the default simulation.end_m (one span
+    past the window) at the line's end: the error names the key the user set, not end_m."""
+    spans = 12
+    overrides = {"catenary": {"spans": spans}, "simulation": {"evaluation_first_span": 2, "evaluation_spans": spans - 3}}
+    with pytest.raises(ConfigError, match=r"simulation\.evaluation_spans.*leave at least 2"):
+        dynamics.simulate("en50318_2002", 300.0, overrides=overrides)

@@ -328,6 +328,20 @@ impl Config {
                 ),
             ));
         }
+        if s.end_m.is_none() && s.evaluation_first_span + s.evaluation_spans > spans - 2 {
+            return Err(config_error(
+                "simulation.evaluation_spans",
+                &format!(
+                    "window of {} span(s) from span {} ends {} span(s) before the end of the {}-span line: \
+                     the default simulation.end_m runs one span past the window, so leave at least 2 \
+                     (or give simulation.end_m)",
+                    s.evaluation_spans,
+                    s.evaluation_first_span,
+                    spans - s.evaluation_first_span - s.evaluation_spans,
+                    spans
+                ),
+            ));
+        }
         if s.evaluation_first_span == 0 {
             return Err(config_error(
                 "simulation.evaluation_first_span",
