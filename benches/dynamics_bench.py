@@ -1,10 +1,14 @@
-"""Benchmark (not a test): the EN 50318 reference run at 300 km/h.
+"""Benchmark (not a test) of the pantograph–catenary dynamics against the issue 9 targets.
 
-Prints simulated seconds per wall second, degrees of freedom, time step and steps per second
-for the shipped numerics (0.25 m elements, 0.5 ms) in 3-D and in the vertical-plane model, and
-for coarser ones, single-threaded.
+For each target (EN 50318:2002 at 300 km/h and EN 50318:2018 at 320 km/h in the default 3-D model,
+and the 2002 case with ``vertical_plane = true``) it prints the simulated seconds per wall second,
+the ratio to the target, DOFs, steps and residual checks per step, and the runs per core-hour of
+the 2018 case; the options (``linearised_cables = true``; the default is the geometrically exact
+element) run beside the default in the same process. One thread (RAYON_NUM_THREADS=1); ``--repeat`` runs every case
+several times and prints the range (the development machine is shared: the best figure is the
+quietest, the range shows the noise).
 
-    python benches/dynamics_bench.py [--edition 2002|2018] [--speed-kmh 300]
+    python benches/dynamics_bench.py [--repeat 3]
 """
 
 from __future__ import annotations
@@ -17,33 +21,60 @@ os.environ.setdefault("RAYON_NUM_THREADS", "1")
 
 import pcspark  # noqa: E402
 
+LINEAR = {"simulation": {"linearised_cables": True}}
+PLANE = {"simulation": {"vertical_plane": True}}
+
+#: (label, example, speed km/h, overrides, target in simulated s per wall s). The default rows
+#: (geometrically exact cables) are the baseline the options are compared with in this process.
 CASES = [
-    ("shipped (h = 0.25 m, dt = 0.5 ms)", None),
-    ("vertical plane, h = 0.25 m, dt = 0.5 ms", {"simulation": {"vertical_plane": True}}),
-    ("h = 0.5 m, dt = 1 ms", {"simulation": {"element_length_m": 0.5, "dt_s": 1e-3}}),
-    ("h = 1 m, dt = 2 ms", {"simulation": {"element_length_m": 1.0, "dt_s": 2e-3}}),
+    ("2002 @ 300, 3-D default (exact)", "en50318_2002", 300.0, None, 1.0),
+    ("2018 @ 320, 3-D default (exact)", "en50318_2018", 320.0, None, 0.8),
+    ("2002 @ 300, vertical_plane", "en50318_2002", 300.0, PLANE, 5.0),
+    ("2002 @ 300, 3-D linearised cables", "en50318_2002", 300.0, LINEAR, 1.0),
+    ("2018 @ 320, 3-D linearised cables", "en50318_2018", 320.0, LINEAR, 0.8),
 ]
+
+
+def run_case(name: str, speed_kmh: float, overrides) -> tuple[float, float, dict, int, float]:
+    t0, c0 = time.perf_counter(), time.process_time()
+    res = pcspark.simulate(name, speed_kmh, overrides=overrides)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    steps = res.steps.height - 1
+    return wall, cpu, res.info, steps, float(res.steps["iterations"][1:].mean())
+
+
+def span(values: list[float], fmt: str = "{:.2f}") -> str:
+    lo, hi = min(values), max(values)
+    return fmt.format(lo) if len(values) == 1 else f"{fmt.format(lo)}–{fmt.format(hi)}"
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--edition", default="2002", choices=["2002", "2018"])
-    ap.add_argument("--speed-kmh", type=float, default=300.0)
+    ap.add_argument("--repeat", type=int, default=1, help="runs per case (range printed)")
     args = ap.parse_args()
-    name = f"en50318_{args.edition}"
-    print(f"{name} at {args.speed_kmh:g} km/h, one core")
-    print(f"{'numerics':40s} {'DOFs':>7s} {'dt (s)':>8s} {'steps':>7s} {'it/step':>8s} {'wall (s)':>9s} {'sim s/wall s':>13s} {'steps/s':>8s}")
-    for label, overrides in CASES:
-        t0 = time.perf_counter()
-        res = pcspark.simulate(name, args.speed_kmh, overrides=overrides)
-        wall = time.perf_counter() - t0
-        info = res.info
-        steps = res.steps.height - 1
-        its = res.steps["iterations"].mean()
+    print(f"one core, {args.repeat} run(s) per case; ratio = simulated s / wall s (wall includes building the model);")
+    print("CPU: the same with the process's CPU time (on a shared machine, closer to a quiet core's wall time)")
+    print(f"{'case':36s} {'DOFs':>6s} {'steps':>6s} {'it/step':>7s} {'wall (s)':>12s} {'× real time':>12s} {'× target':>11s} {'CPU (s)':>12s} {'CPU × real':>11s} {'CPU × tgt':>10s}")
+    best_2018 = {}
+    for label, name, v, overrides, target in CASES:
+        walls, cpus = [], []
+        for _ in range(args.repeat):
+            wall, cpu, info, steps, its = run_case(name, v, overrides)
+            walls.append(wall)
+            cpus.append(cpu)
+        sim = info["simulated_s"]
+        ratio = [sim / w for w in walls]
+        cpu_ratio = [sim / c for c in cpus]
+        tgt = span([r / target for r in ratio]) if target else ""
+        cpu_tgt = span([r / target for r in cpu_ratio]) if target else ""
         print(
-            f"{label:40s} {info['dofs']:7d} {info['dt_s']:8.4f} {steps:7d} {its:8.2f} {wall:9.2f} "
-            f"{info['simulated_s'] / wall:13.3f} {steps / wall:8.0f}"
+            f"{label:36s} {info['dofs']:6d} {steps:6d} {its:7.2f} {span(walls):>12s} {span(ratio):>12s} {tgt:>11s} "
+            f"{span(cpus):>12s} {span(cpu_ratio):>11s} {cpu_tgt:>10s}"
         )
+        if name == "en50318_2018":
+            best_2018[label] = (min(walls), min(cpus))
+    for label, (wall, cpu) in best_2018.items():
+        print(f"runs per core-hour of the 2018 case ({label}): {3600.0 / wall:.0f} (wall), {3600.0 / cpu:.0f} (CPU)")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
 """The chain (issue 8): one case, studies, resumption, the dynamics cache, arcs/NQ, the location
 map, current resampling, schema errors and the reproduction's shape.
 
-Coarse numerics on a 5-span line (≈ 0.6 s per dynamics run) keep this file at ≈ 30 s of CI.
+Coarse numerics on a 5-span line (≈ 0.6 s per dynamics run) keep this file at ≈ 30 s of CPU.
 """
 
 import json
@@ -191,7 +191,7 @@ def test_resumed_study_after_sigkill_equals_an_uninterrupted_one(tmp_path):
 def test_study_cli_json_and_plots(tmp_path):
     study_file = tmp_path / "s.toml"
     _write_study(study_file)
-    proc = subprocess.run([sys.executable, "-m", "pcspark", "study", str(study_file), "--out", str(tmp_path / "o"), "--json", "--plot"],
+    proc = subprocess.run([sys.executable, "-m", "pcspark", "study", str(study_file), "--out", str(tmp_path / "o"), "--json", "--plot", "--workers", "1"],
                           capture_output=True, text=True, check=True)
     rows = json.loads(proc.stdout)
     assert len(rows) == 6 and {"eta", "nq_pct", "irregularity_amplitude_m"} <= set(rows[0])
@@ -225,14 +225,13 @@ def test_bad_study_files_name_the_key_path(study, message):
         study_cases(study)
 
 
-def test_sampling_is_a_clear_error_until_issue_10():
-    try:
-        import pcspark.study.sampling  # noqa: F401
-    except ImportError:
-        with pytest.raises(ConfigError, match="arrive with issue 10"):
-            study_cases({"sampling": {"n": 4}})
-    else:
-        pytest.skip("[sampling] is in this build")
+def test_sampling_study_runs_the_plan_and_keeps_it_in_the_output_directory(tmp_path):
+    pytest.importorskip("pcspark.study.sampling")
+    study = {"base": BASE, "sampling": {"method": "lhs", "n": 3, "seed": 2, "parameters": {"current": {"distribution": "uniform", "low": 100.0, "high": 400.0}}}}
+    table = run_study(study, out=tmp_path, workers=1)
+    assert table.height == 3 and (tmp_path / "plan.json").exists()
+    assert table["current"].min() >= 100.0 and table["current"].max() <= 400.0
+    assert table["dynamics_key"].n_unique() == 1  # the current is spark-only: one dynamics run
 
 
 def test_wind_case_is_a_clear_error_until_issue_7():
@@ -270,3 +269,31 @@ def test_study_on_a_dask_client_equals_the_local_one(tmp_path):
     with distributed.Client(processes=False, n_workers=1, threads_per_worker=2, dashboard_address=None) as client:
         remote = run_study(study, out=tmp_path / "dask", client=client)
     assert _without_wall(remote).equals(_without_wall(local))
+
+
+def test_relative_files_are_read_next_to_the_study_file(tmp_path, monkeypatch):
+    (tmp_path / "sub").mkdir()
+    pl.DataFrame({"time_s": [0.0, 1.0], "current_a": [100.0, 200.0]}).write_csv(tmp_path / "sub" / "i.csv")
+    (tmp_path / "sub" / "s.toml").write_text('[base]\ncurrent = "i.csv"\n[vary]\nmaterial = ["paper"]\n')
+    monkeypatch.chdir(tmp_path)
+    cases, _ = load_study(tmp_path / "sub" / "s.toml")
+    assert cases[0]["current"] == str((tmp_path / "sub" / "i.csv").resolve())
+
+
+def test_wind_enters_the_dynamics_overrides_and_the_cache_key(monkeypatch):
+    """The chain's side of issue 7: a case's wind becomes ``wind_overrides(condition, seed=...)``
+    of the catenary and a dynamics-relevant input (the wind model itself is tested in test_wind)."""
+    seen = []
+
+    def fake(condition, *, seed=0):
+        seen.append(condition)
+        return {"wind": {"condition": str(condition), "seed": seed}}
+
+    monkeypatch.setattr(pcspark.wind, "wind_overrides", fake, raising=False)
+    full = pcspark.study.schema.with_defaults({"wind": "W3", "wind_seed": 4})
+    assert chain.dynamics_overrides(full)["wind"] == {"condition": "W3", "seed": 4}
+    chain.dynamics_overrides(pcspark.study.schema.with_defaults({"wind": {"speed_m_s": 25.0, "attack_angle_deg": 30.0}}))
+    assert seen[-1] == pcspark.wind.WindConditions(25.0, 30.0)
+    keys = {chain.dynamics_key(c) for c in ({}, {"wind": "W3"}, {"wind": "W4"}, {"wind": "W3", "wind_seed": 1})}
+    assert len(keys) == 4
+    assert chain.dynamics_key({"wind_seed": 1}) == chain.dynamics_key({})  # calm: the wind seed does not matter

@@ -34,8 +34,9 @@ import polars as pl
 
 from ..dynamics import config_text, simulate
 from ..errors import ConfigError
-from ..spark import spark_rate
+from ..spark import SpotCounts, spark_rate
 from .schema import CASE_KEYS, validate_case, with_defaults
+from .tables import rescale_force
 
 try:
     import tomllib
@@ -284,14 +285,21 @@ def _spark_kwargs(case: dict) -> dict:
     kwargs = {n: case[n] for n in names}
     if case["hardness_basis"] is not None:  # the Table 7 basis (pcspark.materials.HARDNESS_BASES)
         kwargs["hardness_basis"] = case["hardness_basis"]
+    kwargs["spots"] = SpotCounts(mean=float(case["spots_mean"]))
     return kwargs
 
 
-def rescale_force(force_n: np.ndarray, std_n: float) -> np.ndarray:
-    """The force series rescaled about its mean to the standard deviation ``std_n`` (the
-    kernel-consistency column of the reproduction: the paper's σ fed to our kernel)."""
-    mean, std = force_n.mean(), force_n.std()
-    return mean + (force_n - mean) * (std_n / std if std > 0 else 1.0)
+def _spark_records(r, force: np.ndarray, current: np.ndarray, dt_s: float, min_arc_s: float) -> tuple[np.ndarray, list[ArcStats]]:
+    """Sparks per step summed over the repetitions, and the arcs of each repetition — exactly the
+    draws of the run (the raw core trace: ``SparkRateResult.trace`` would build a DataFrame per
+    repetition)."""
+    sparks = np.zeros(force.size)
+    arcs = []
+    for rep in range(r.repetitions):
+        flags = r._model.trace(force, current, r.seed, r.first_repetition + rep)["spark"]
+        sparks += flags
+        arcs.append(arc_stats(flags, dt_s, min_arc_s))
+    return sparks, arcs
 
 
 def run_case(case: dict, cache_dir: str | Path | None = None) -> dict:
@@ -310,12 +318,7 @@ def run_case(case: dict, cache_dir: str | Path | None = None) -> dict:
     if full["force_std_n"] is not None:
         force = rescale_force(force, float(full["force_std_n"]))
     r = spark_rate(force, current, repetitions=full["repetitions"], seed=full["seed"], **_spark_kwargs(full))
-    sparks = np.zeros(force.size)
-    arcs = []
-    for rep in range(r.repetitions):
-        flags = r._model.trace(force, current, r.seed, r.first_repetition + rep)["spark"]
-        sparks += flags
-        arcs.append(arc_stats(flags, dt, float(full["min_arc_s"])))
+    sparks, arcs = _spark_records(r, force, current, dt, float(full["min_arc_s"]))
     span, _ = span_layout(full)
     loc = location_map(x, sparks, r.repetitions, float(record.info["window_m"][0]), span, int(full["location_bins"]))
     stats = record.stats[p]
@@ -361,7 +364,6 @@ __all__ = [
     "dynamics_overrides",
     "fit_lengths",
     "location_map",
-    "rescale_force",
     "run_case",
     "span_layout",
 ]

@@ -11,6 +11,7 @@ import numpy as np
 import polars as pl
 
 from . import paper
+from .schema import CASE_KEYS
 
 
 def _fmt(v) -> str:
@@ -60,7 +61,10 @@ I = {paper.STUDY_CURRENT_A:g} A, H = {paper.STUDY_HARDNESS_PA / 1e6:g} MPa ("pap
 - Our η {_rises(t['eta'].to_list())} with A (trend reported, not tuned); the paper's rises too.
 - σ: the paper's {p['paper_std_n'].min():.0f}–{p['paper_std_n'].max():.0f} N is {_ratio(p['paper_std_n'].to_list(), p['std_n'].to_list())}× our
   filtered σ and {_ratio(p['paper_std_n'].to_list(), p['std_unfiltered_n'].to_list())}× our unfiltered σ: the paper's dynamics are much rougher than an
-  EN 50318-type model (its own Table 1 gives σ = 34.9 N at 300 km/h without irregularity).
+  EN 50318-type model (its own Table 1 gives σ = {paper.TABLE_1_COMPUTED[300.0]['std_n']:.1f} N at 300 km/h without irregularity).
+- NQ (arcs ≥ {CASE_KEYS['min_arc_s'].default * 1e3:g} ms, EN 50317): {_span(t['nq_pct'].to_list())} % against the EN 50367 AC limit of 0.2 %: the model's
+  sparking, at the paper's 300 A and 360 MPa, is an order of magnitude above what a line in service
+  may show ({', '.join(sorted(set(t['nq_verdict'].to_list())))}).
 - η ours / paper: {_ratio(p['eta'].to_list(), p['paper_eta'].to_list())}; kernel at the paper's σ / paper: {_ratio(p['eta_at_paper_std'].to_list(), p['paper_eta'].to_list())}.
   The kernel column separates the spark model from the dynamics: what remains is the shape of
   the force distribution (ours is not the paper's, only its σ is matched) and the step (the
@@ -85,8 +89,34 @@ A = 0, I = {paper.STUDY_CURRENT_A:g} A, H = {paper.STUDY_HARDNESS_PA / 1e6:g} MP
 {status}
 {markdown_table(t)}
 
-- Kernel at the paper's σ {_rises([r for r in t.sort('paper_std_n')['eta_at_paper_std'].to_list()])} with the paper's σ; kernel / paper: {_ratio(t['eta_at_paper_std'].to_list(), t['paper_eta'].to_list())}.
+{_wind_trends(t) if wind else ""}- Kernel at the paper's σ {_rises([r for r in t.sort('paper_std_n')['eta_at_paper_std'].to_list()])} with the paper's σ; kernel / paper: {_ratio(t['eta_at_paper_std'].to_list(), t['paper_eta'].to_list())}.
 """
+
+
+def _wind_trends(t: pl.DataFrame) -> str:
+    """Whether our η and σ rise with wind speed at each attack angle and with the angle at each
+    speed (Table 4), computed, not asserted."""
+    from ..wind import TABLE_4
+
+    rows = {r["condition"]: r for r in t.iter_rows(named=True)}
+    speeds = sorted({c.speed_m_s for c in TABLE_4.values()})
+    angles = sorted({c.attack_angle_deg for c in TABLE_4.values()})
+    by = {(c.speed_m_s, c.attack_angle_deg): rows[n] for n, c in TABLE_4.items() if n in rows}
+
+    def trend(key, fixed, varied, speed_fixed):
+        verdicts = []
+        for f in fixed:
+            series = [by.get((f, v) if speed_fixed else (v, f), {}).get(key) for v in varied]
+            verdicts.append(_rises(series) == "rises")
+        return f"{sum(verdicts)} of {len(verdicts)}"
+
+    ours = (
+        f"- Ours: η rises with the attack angle at {trend('eta', speeds, angles, True)} wind speeds and with the\n"
+        f"  wind speed at {trend('eta', angles, speeds, False)} attack angles; σ (0–20 Hz) with the angle at\n"
+        f"  {trend('std_n', speeds, angles, True)} speeds and with the speed at {trend('std_n', angles, speeds, False)} angles"
+    )
+    by = {(c.speed_m_s, c.attack_angle_deg): {"eta": rows[n]["paper_eta"]} for n, c in TABLE_4.items() if n in rows}
+    return f"{ours}; the paper's η: {trend('eta', speeds, angles, True)} and {trend('eta', angles, speeds, False)}.\n"
 
 
 def _table6(t: pl.DataFrame, grid_note: str) -> str:
@@ -131,13 +161,19 @@ Table 7 values are not in the available text, so there is no paper column.
 
 
 def _fig20(t: pl.DataFrame) -> str:
-    f = t.filter(pl.col("current_a") == t["current_a"].min())
+    from .tables import fig20_summary
+
+    f = t.filter(pl.col("current_a") == t["current_a"].min()).select("force_n", "resistance_ohm", "resistance_low_ohm", "resistance_high_ohm", "holm_single_spot_ohm")
     return f"""## Fig. 20 / Table 8 — contact resistance
 
 The rig's parameters of Table 8 (ρ1 = {paper.TABLE_8['rho_strip_ohm_m']:g} Ω·m, ρ2 = {paper.TABLE_8['rho_wire_ohm_m']:g} Ω·m, H = {paper.TABLE_8['hardness_pa'] / 1e6:g} MPa,
 n = 11.5), 30–130 N, 12–60 A. The figure's measured values are not in the text; the paper states
-the model's error against them (mean {paper.FIGURE_20_ERROR_PCT['mean']} %, max {paper.FIGURE_20_ERROR_PCT['max']} %). What is compared here is the
-model curve itself: R ∝ F^-1/2 and independent of current, as in the paper's eq. 2/7/8.
+the model's error against them (mean {paper.FIGURE_20_ERROR_PCT['mean']} %, max {paper.FIGURE_20_ERROR_PCT['max']} %), which cannot be recomputed. What is
+compared instead (`pcspark.study.tables.fig20_summary`, docs/validation.md):
+
+{markdown_table(fig20_summary(t))}
+
+The model curve at {t['current_a'].min():g} A (R has no current term; n = 11.5 ± 2σ gives the low/high columns):
 
 {markdown_table(f)}
 """

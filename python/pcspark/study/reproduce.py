@@ -22,13 +22,11 @@ from ..errors import SimulationError
 from ..materials import HARDNESS_BASES, wire_materials
 from . import paper
 from .run import make_study, run_study
-from .tables import contact_resistance_grid
+from .tables import fig20_comparison, table7_materials
 
 CATENARY = "en50318_2002"
 SPEED_KMH = 300.0
 TABLE_AMPLITUDE_M = 0.001  # the force of Tables 6 and 7 (paper §4.2, §4.3)
-#: The Table 7 alloy families (paper §4.3).
-ALLOY_FAMILIES = ("Cu-Ag", "Cu-Sn", "Cu-Cd", "Cu-Mg", "Cu-Zr")
 
 #: (dynamics overrides, spark repetitions) of the full and the quick reproduction. Full: the
 #: shipped converged 3-D numerics (h = 0.25 m, Δt = 0.5 ms). Quick: the vertical-plane model at
@@ -54,11 +52,6 @@ def paper_grid_config() -> str | None:
     return next((str(p) for p in candidates if p.is_file()), None)
 
 
-def _alloys() -> list[str]:
-    table = wire_materials()
-    return table.filter(pl.col("family").is_in(ALLOY_FAMILIES))["name"].to_list()
-
-
 def _cases(quick: bool) -> list[dict]:
     overrides, reps = NUMERICS[quick]
     base = {"catenary": CATENARY, "speed_kmh": SPEED_KMH, "current": paper.STUDY_CURRENT_A, "material": "paper", "repetitions": reps, "seed": 1}
@@ -81,7 +74,7 @@ def _cases(quick: bool) -> list[dict]:
         ]
     cases += [
         {**a_table, "label": f"table7:{basis} {m}", "material": m, "hardness_basis": basis}
-        for basis in HARDNESS_BASES for m in ["paper", *_alloys()]
+        for basis in HARDNESS_BASES for m in ["paper", *table7_materials()]
     ]
     return cases
 
@@ -105,7 +98,7 @@ def table3(t: pl.DataFrame) -> pl.DataFrame:
         p = paper.TABLE_3.get(float(key))
         rows.append({
             "amplitude_m": float(key), "std_n": r["std_n"], "std_unfiltered_n": r["std_unfiltered_n"],
-            "eta": r["eta"], "eta_ci": _ci(r), "arcs": r["arcs"], "nq_pct": r["nq_pct"],
+            "eta": r["eta"], "eta_ci": _ci(r), "arcs": r["arcs"], "nq_pct": r["nq_pct"], "nq_verdict": r["nq_verdict"],
             "paper_std_n": p[0] if p else None, "paper_eta": p[1] if p else None,
             "eta_at_paper_std": _get(kc.get(key), "eta"),
             "loss_at_paper_std_pct": _get(kc.get(key), "kernel_contact_loss_pct"),
@@ -145,12 +138,8 @@ def table7(t: pl.DataFrame) -> pl.DataFrame:
 
 
 def fig20() -> pl.DataFrame:
-    p = paper.TABLE_8
-    g = contact_resistance_grid(
-        np.linspace(*p["force_n"], 11), np.linspace(*p["current_a"], 5), hardness_pa=p["hardness_pa"],
-        rho_strip_ohm_m=p["rho_strip_ohm_m"], rho_wire_ohm_m=p["rho_wire_ohm_m"],
-    )
-    return g
+    """The model's contact resistance over the rig's ranges of Table 8 (``tables.fig20_comparison``)."""
+    return fig20_comparison()
 
 
 def _raise_failures(study: pl.DataFrame) -> None:
@@ -283,21 +272,26 @@ def reproduce(
 
 def demo(out: Path, *, plot: Path) -> dict:
     """`pcspark demo`: the chain on one dynamics run (EN 50318:2002 at 300 km/h, A = 1 mm, quick
-    numerics) with three currents — the paper's 300 A, the mean of the shipped train's T5 state and
-    its time-resolved RMS current; returns the table and writes the location map of the last."""
+    numerics) with three currents — the paper's 300 A, the mean current of the T5 state (the
+    paper's schedule, ``paper_t1_t10.toml``, when shipped) and its time-resolved RMS current;
+    returns the table and writes the location map of the last."""
     from ..plot import location_map_figure
     from .chain import span_layout
 
     base = {"catenary": CATENARY, "speed_kmh": SPEED_KMH, "irregularity_amplitude_m": TABLE_AMPLITUDE_M, "dynamics_overrides": QUICK_NUMERICS, "repetitions": 20}
+    if paper_grid_config():
+        base["grid_config"] = paper_grid_config()
     study = {"base": base, "vary": {"current": [paper.STUDY_CURRENT_A, "grid:T5", "grid-series:T5"]}}
     t = run_study(study, out=out, workers=1)
     span, droppers = span_layout(base)
     fig = location_map_figure(t["location_eta"][-1].to_list(), span, droppers, label="— grid-series:T5")
     fig.savefig(plot, dpi=120)
     cols = ["current", "mean_current_a", "steps", "std_n", "std_unfiltered_n", "eta", "eta_ci_low", "eta_ci_high", "arcs", "nq_pct", "nq_verdict"]
+    schedule = "the paper's T1–T10 (paper_t1_t10.toml)" if paper_grid_config() else "the shipped physical T1–T10"
     note = (
-        f"one dynamics run (EN 50318:2002 model, {SPEED_KMH:.0f} km/h, A = {TABLE_AMPLITUDE_M * 1e3:g} mm, "
-        f"{t['wall_s'].sum():.1f} s for the three cases); std_n: 0–20 Hz, η uses the unfiltered force"
+        f"one dynamics run (EN 50318:2002 model, {SPEED_KMH:.0f} km/h, A = {TABLE_AMPLITUDE_M * 1e3:g} mm, quick numerics, "
+        f"{t['dynamics_wall_s'][0]:.1f} s) shared by the three cases ({t['wall_s'].sum():.1f} s, including the vehicle–grid run of "
+        f"{schedule}); std_n: 0–20 Hz, η uses the unfiltered force; NQ verdict against the EN 50367 AC limit of 0.2 %"
     )
     return {"table": t.select(cols), "note": note}
 

@@ -67,6 +67,7 @@ CASE_KEYS: dict[str, Key] = {
     "mu": Key(_NUMBER, 0.85, False, "eq. 7 coefficient μ"),
     "lorenz": Key(_NUMBER, 2.54e-8, False, "Lorenz number L, V²/K² (eq. 6)"),
     "theta0_k": Key(_NUMBER, 293.15, False, "bulk temperature θ0, K"),
+    "spots_mean": Key(_NUMBER, 11.5, False, "mean of the a-spot count n ~ N(mean, 1) in [3, 20] (eq. 15)"),
     "force_std_n": Key(_NUMBER, None, False, "kernel consistency: rescale the force about its mean to this σ, N"),
     "repetitions": Key((int,), 20, False, "Monte Carlo repetitions"),
     "seed": Key((int,), 1, False, "random seed"),
@@ -94,7 +95,7 @@ def _check_type(path: str, value, key: Key) -> None:
 
 def _check_range(path: str, name: str, value) -> None:
     positive = ("speed_kmh", "irregularity_wavelength_m", "force_std_n", "repetitions", "location_bins")
-    non_negative = ("seed", "wind_seed", "pantograph", "min_arc_s", "hardness_pa", "rho_strip_ohm_m", "rho_wire_ohm_m", "boiling_k", "mu", "lorenz", "theta0_k")
+    non_negative = ("seed", "wind_seed", "pantograph", "min_arc_s", "hardness_pa", "rho_strip_ohm_m", "rho_wire_ohm_m", "boiling_k", "mu", "lorenz", "theta0_k", "spots_mean")
     if name in positive and not value > 0:
         raise ConfigError(f"{path} = {value!r}: allowed (0, inf)")
     if name in non_negative and value < 0:
@@ -197,9 +198,10 @@ def _check_item(path: str, name: str, value, base: dict) -> None:
         raise ConfigError(str(exc).replace(f"x.{name}", path, 1)) from None
 
 
-def study_cases(study: Mapping, directory: Path | None = None) -> list[dict]:
+def study_cases(study: Mapping, plan_dir: Path | None = None) -> list[dict]:
     """The cases of a study (a parsed study file): base × vary, base ← each [[case]], or the
-    [sampling] plan."""
+    [sampling] plan (written to / read back from ``plan_dir/plan.json``, the study's output
+    directory, where `pcspark sensitivity DIR` finds it)."""
     for name in study:
         if name not in STUDY_KEYS:
             raise ConfigError(f"{name}: unknown key of a study file; known: {', '.join(STUDY_KEYS)}")
@@ -217,7 +219,7 @@ def study_cases(study: Mapping, directory: Path | None = None) -> list[dict]:
             raise ConfigError("case: expected a non-empty array of tables ([[case]])")
         return [validate_case({**base, **validate_case(c, f"case[{i}]")}, f"case[{i}]") for i, c in enumerate(cases)]
     if "sampling" in study:
-        return _sampling_cases(study["sampling"], base, directory or Path.cwd())
+        return _sampling_cases(study["sampling"], base, plan_dir or Path.cwd())
     return [base]
 
 
@@ -229,11 +231,12 @@ def _sampling_cases(sampling, base: dict, directory: Path) -> list[dict]:
     return [validate_case(c, f"sampling[{i}]") for i, c in enumerate(plan(sampling, base, directory))]
 
 
-def load_study(source) -> tuple[list[dict], Path]:
-    """Cases of a study given as a TOML path or an already parsed mapping; also the directory
-    relative file names are read from."""
+def load_study(source, plan_dir: Path | None = None) -> tuple[list[dict], Path]:
+    """Cases of a study given as a TOML path or an already parsed mapping, and the directory
+    relative file names are read from (the study file's). ``plan_dir``: where a [sampling] plan
+    is kept (the study's output directory)."""
     if isinstance(source, Mapping):
-        return study_cases(source, Path.cwd()), Path.cwd()
+        return study_cases(source, plan_dir or Path.cwd()), Path.cwd()
     path = Path(source)
     try:
         study = tomllib.loads(path.read_text(encoding="utf-8"))
@@ -241,7 +244,33 @@ def load_study(source) -> tuple[list[dict], Path]:
         raise ConfigError(f"{path}: cannot read the study file: {exc}") from None
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{path}: invalid TOML: {exc}") from None
-    return study_cases(study, path.parent), path.parent
+    return study_cases(_relative_to(study, path.parent), plan_dir or path.parent), path.parent
+
+
+_FILE_KEYS = ("catenary", "irregularity_profile", "grid_config", "current")
+
+
+def _resolved(value, directory: Path):
+    """A relative file name that exists next to the study file, made absolute."""
+    if isinstance(value, str) and not Path(value).is_absolute() and (directory / value).is_file():
+        return str((directory / value).resolve())
+    return value
+
+
+def _relative_to(study: dict, directory: Path) -> dict:
+    """The study with relative file names of [base], [vary] and [[case]] read from ``directory``
+    (the study file's) where such a file exists."""
+    def fix(case):
+        return {k: _resolved(v, directory) if k in _FILE_KEYS else v for k, v in case.items()} if isinstance(case, dict) else case
+
+    out = dict(study)
+    if isinstance(study.get("base"), dict):
+        out["base"] = fix(study["base"])
+    if isinstance(study.get("vary"), dict):
+        out["vary"] = {k: [_resolved(x, directory) for x in v] if k in _FILE_KEYS and isinstance(v, list) else v for k, v in study["vary"].items()}
+    if isinstance(study.get("case"), list):
+        out["case"] = [fix(c) for c in study["case"]]
+    return out
 
 
 def with_defaults(case: Mapping) -> dict:

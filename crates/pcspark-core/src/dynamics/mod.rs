@@ -6,8 +6,8 @@
 //! Modules, one per concept: [`config`] (TOML data), [`element`] (cable, dropper, bending),
 //! [`structure`] (FE assembly), [`catenary`] (mesh, shape-finding), [`statics`] (Newton statics,
 //! elasticity), [`pantograph`] (eq. 11), [`contact`], [`irregularity`] (eq. 17),
-//! [`integrator`] (Newmark), [`simulate`] (one run), [`filter`] and [`en50318`] (statistics), [`wind_config`] and [`aero`] (wind on the wires,
-//! issue 7).
+//! [`integrator`] (Newmark), [`linear`] (linearised cables), [`simulate`] (one run), [`filter`]
+//! and [`en50318`] (statistics), [`wind_config`] and [`aero`] (wind on the wires, issue 7).
 
 pub mod aero;
 pub mod catenary;
@@ -18,6 +18,7 @@ pub mod en50318;
 pub mod filter;
 pub mod integrator;
 pub mod irregularity;
+pub mod linear;
 pub mod pantograph;
 pub mod simulate;
 pub mod sparse;
