@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 
 import click
 import polars as pl
@@ -59,7 +60,7 @@ def voltage_margin_cmd(speed_kmh, contact_width_m, amplitude_v, frequency_hz, br
 def _run_with_progress(force, current, repetitions, **kw):
     repetitions = integer("repetitions", repetitions, 1, limit("repetitions"))
     batch = max(1, repetitions // 50) if repetitions >= 50 else repetitions
-    with click.progressbar(length=repetitions, label="repetitions", file=click.get_text_stream("stderr")) as bar:
+    with click.progressbar(length=repetitions, label="repetitions", file=sys.stderr) as bar:
         done = [0]
 
         def progress(n, total):

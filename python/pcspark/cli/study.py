@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 from pathlib import Path
 
 import click
@@ -23,7 +24,7 @@ class _Bar:
 
     def __call__(self, done: int, total: int, failed: int = 0) -> None:
         if self.bar is None:
-            self.bar = click.progressbar(length=total, label=self.label, file=click.get_text_stream("stderr"), show_pos=True, show_eta=True)
+            self.bar = click.progressbar(length=total, label=self.label, file=sys.stderr, show_pos=True, show_eta=True)
             self.bar.__enter__()
         if failed:
             self.bar.label = f"{self.label} ({failed} failed)"
