@@ -226,19 +226,11 @@ def test_bad_study_files_name_the_key_path(study, message):
 
 
 def test_sampling_study_runs_the_plan_and_keeps_it_in_the_output_directory(tmp_path):
-    pytest.importorskip("pcspark.study.sampling")
     study = {"base": BASE, "sampling": {"method": "lhs", "n": 3, "seed": 2, "parameters": {"current": {"distribution": "uniform", "low": 100.0, "high": 400.0}}}}
     table = run_study(study, out=tmp_path, workers=1)
     assert table.height == 3 and (tmp_path / "plan.json").exists()
     assert table["current"].min() >= 100.0 and table["current"].max() <= 400.0
     assert table["dynamics_key"].n_unique() == 1  # the current is spark-only: one dynamics run
-
-
-def test_wind_case_is_a_clear_error_until_issue_7():
-    if hasattr(pcspark.wind, "wind_overrides"):
-        pytest.skip("wind on the catenary is in this build")
-    with pytest.raises(ConfigError, match="arrives with issue 7"):
-        run_case({**BASE, "wind": "W3"})
 
 
 # --- reproduction: shape of the JSON and report, on the short line ------------------------------

@@ -69,8 +69,6 @@ def _wind_overrides(wind, seed: int) -> dict:
         return {}
     from .. import wind as _wind
 
-    if not hasattr(_wind, "wind_overrides"):
-        raise ConfigError(f"wind = {wind!r}: wind on the catenary arrives with issue 7")
     condition = _wind.WindConditions(**wind) if isinstance(wind, dict) else wind
     return _wind.wind_overrides(condition, seed=seed)
 

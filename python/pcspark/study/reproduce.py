@@ -35,21 +35,9 @@ QUICK_NUMERICS = {"simulation": {"vertical_plane": True, "dt_s": 0.001, "element
 NUMERICS = {False: ({}, 100), True: (QUICK_NUMERICS, 20)}
 
 
-def wind_available() -> bool:
-    """Whether wind on the catenary (issue 7) is in this build."""
-    from .. import wind
-
-    return hasattr(wind, "wind_overrides")
-
-
-def paper_grid_config() -> str | None:
-    """The schedule inferred from the paper's Table 6 (``paper_t1_t10.toml``, package data or the
-    repository's ``examples/``) when present, else None (the physical default schedule)."""
-    candidates = [
-        resources.files("pcspark").joinpath("data", "paper_t1_t10.toml"),
-        Path(__file__).resolve().parents[3] / "examples" / "paper_t1_t10.toml",
-    ]
-    return next((str(p) for p in candidates if p.is_file()), None)
+def paper_grid_config() -> str:
+    """Path of the schedule inferred from the paper's Table 6 (``paper_t1_t10.toml``, package data)."""
+    return str(resources.files("pcspark").joinpath("data", "paper_t1_t10.toml"))
 
 
 def _cases(quick: bool) -> list[dict]:
@@ -58,12 +46,11 @@ def _cases(quick: bool) -> list[dict]:
     if overrides:
         base["dynamics_overrides"] = overrides
     a_table = {**base, "irregularity_amplitude_m": TABLE_AMPLITUDE_M}
-    grid = {"grid_config": paper_grid_config()} if paper_grid_config() else {}
+    grid = {"grid_config": paper_grid_config()}
     cases = [{**base, "label": f"table3 {a}", "irregularity_amplitude_m": a} for a in (0.0, *paper.TABLE_3)]
     cases += [{**base, "label": f"table3-kc {a}", "irregularity_amplitude_m": a, "force_std_n": s} for a, (s, _) in paper.TABLE_3.items()]
     cases += [{**base, "label": f"table5-kc {w}", "force_std_n": s} for w, (s, _) in paper.TABLE_5.items()]
-    if wind_available():
-        cases += [{**base, "label": f"table5 {w}", "wind": w} for w in paper.TABLE_5]
+    cases += [{**base, "label": f"table5 {w}", "wind": w} for w in paper.TABLE_5]
     kc_std = paper.TABLE_3[TABLE_AMPLITUDE_M][0]
     for state, (current, _) in paper.TABLE_6.items():
         cases += [
@@ -211,7 +198,7 @@ def _figures(rep: Reproduction, out: Path) -> list[Path]:
     fig, ax = plt.subplots(figsize=(7, 4))
     bars(ax, t5["condition"].to_list(), {"pcspark": t5["eta"].to_list(), "pcspark kernel at the paper's σ": t5["eta_at_paper_std"].to_list(), "paper Table 5": t5["paper_eta"].to_list()})
     ax.set_ylabel("spark rate η")
-    ax.set_title("Fig. 16: η in the wind conditions of Table 4" + ("" if wind_available() else " (wind: issue 7)"))
+    ax.set_title("Fig. 16: η in the wind conditions of Table 4")
     save(fig, "fig16_wind.png")
 
     save(grid_current_figure(_grid_run(paper_grid_config())), "fig17_grid_current.png")
@@ -273,21 +260,20 @@ def reproduce(
 def demo(out: Path, *, plot: Path) -> dict:
     """`pcspark demo`: the chain on one dynamics run (EN 50318:2002 at 300 km/h, A = 1 mm, quick
     numerics) with three currents — the paper's 300 A, the mean current of the T5 state (the
-    paper's schedule, ``paper_t1_t10.toml``, when shipped) and its time-resolved RMS current;
+    paper's schedule, ``paper_t1_t10.toml``) and its time-resolved RMS current;
     returns the table and writes the location map of the last."""
     from ..plot import location_map_figure
     from .chain import span_layout
 
     base = {"catenary": CATENARY, "speed_kmh": SPEED_KMH, "irregularity_amplitude_m": TABLE_AMPLITUDE_M, "dynamics_overrides": QUICK_NUMERICS, "repetitions": 20}
-    if paper_grid_config():
-        base["grid_config"] = paper_grid_config()
+    base["grid_config"] = paper_grid_config()
     study = {"base": base, "vary": {"current": [paper.STUDY_CURRENT_A, "grid:T5", "grid-series:T5"]}}
     t = run_study(study, out=out, workers=1)
     span, droppers = span_layout(base)
     fig = location_map_figure(t["location_eta"][-1].to_list(), span, droppers, label="— grid-series:T5")
     fig.savefig(plot, dpi=120)
     cols = ["current", "mean_current_a", "steps", "std_n", "std_unfiltered_n", "eta", "eta_ci_low", "eta_ci_high", "arcs", "nq_pct", "nq_verdict"]
-    schedule = "the paper's T1–T10 (paper_t1_t10.toml)" if paper_grid_config() else "the shipped physical T1–T10"
+    schedule = "the paper's T1–T10 (paper_t1_t10.toml)"
     note = (
         f"one dynamics run (EN 50318:2002 model, {SPEED_KMH:.0f} km/h, A = {TABLE_AMPLITUDE_M * 1e3:g} mm, quick numerics, "
         f"{t['dynamics_wall_s'][0]:.1f} s) shared by the three cases ({t['wall_s'].sum():.1f} s, including the vehicle–grid run of "
@@ -296,4 +282,4 @@ def demo(out: Path, *, plot: Path) -> dict:
     return {"table": t.select(cols), "note": note}
 
 
-__all__ = ["Reproduction", "reproduce", "demo", "table3", "table5", "table6", "table7", "fig20", "wind_available"]
+__all__ = ["Reproduction", "reproduce", "demo", "table3", "table5", "table6", "table7", "fig20"]

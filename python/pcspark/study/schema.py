@@ -117,9 +117,8 @@ def _check_names(path: str, name: str, value) -> None:
     if name == "hardness_basis":
         from .. import materials
 
-        bases = getattr(materials, "HARDNESS_BASES", ())
-        if value not in bases:
-            raise ConfigError(f"{path} = {value!r}: allowed {', '.join(bases) or 'nothing yet (the Table 7 hardness basis arrives with issue 8)'}")
+        if value not in materials.HARDNESS_BASES:
+            raise ConfigError(f"{path} = {value!r}: allowed {', '.join(materials.HARDNESS_BASES)}")
     if name == "current_kind" and value not in CURRENT_KINDS:
         raise ConfigError(f"{path} = {value!r}: allowed {', '.join(CURRENT_KINDS)}")
     if name == "series_fit" and value not in SERIES_FITS:

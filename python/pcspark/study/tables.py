@@ -30,7 +30,6 @@ from ..materials import strip_resistivity, wire_materials
 from ..spark import SpotCounts, contact_resistance, spark_rate, spot_temperature
 from .paper import (
     FIGURE_20_ERROR_PCT,
-    PAPER_STATE_CURRENTS_A,
     STUDY_CURRENT_A,
     STUDY_HARDNESS_PA,
     TABLE_1_COMPUTED,
