@@ -251,8 +251,9 @@ impl SparkRun {
 }
 
 /// Two-sided confidence interval of the mean spark rate from the spark counts of each repetition
-/// over `steps` steps: Student t over the repetitions when there are two or more, the Wilson
-/// score interval of p / k for a single one.
+/// over `steps` steps: Student t over the repetitions when there are two or more (clipped to
+/// [0, 1], the range of a rate: a tiny η with few sparks would otherwise get a negative lower
+/// bound), the Wilson score interval of p / k for a single one.
 pub fn eta_interval(sparks: &[u64], steps: usize, level: f64) -> Result<(f64, f64)> {
     if steps == 0 {
         return Err(Error::out_of_range("steps", 0.0, "[1, inf)", "-"));
@@ -262,7 +263,8 @@ pub fn eta_interval(sparks: &[u64], steps: usize, level: f64) -> Result<(f64, f6
         [p] => stats::wilson_interval(*p, steps as u64, level),
         _ => {
             let eta: Vec<f64> = sparks.iter().map(|&p| p as f64 / steps as f64).collect();
-            stats::mean_interval(&eta, level)
+            let (low, high) = stats::mean_interval(&eta, level)?;
+            Ok((low.max(0.0), high.min(1.0)))
         }
     }
 }
@@ -544,5 +546,18 @@ mod tests {
         ));
         assert!(m.run(&[], &[], reps, None).is_err());
         assert!(m.run(&[1.0], &[1.0], reps, Some(0)).is_err());
+    }
+
+    #[test]
+    fn interval_of_a_tiny_rate_stays_inside_zero_one() {
+        // One spark in four repetitions of 1000 steps: mean 2.5e-4, s/√n = 2.5e-4, t(0.975, 3) =
+        // 3.18, so the unclipped Student-t interval is (-5.5e-4, 1.05e-3).
+        let (low, high) = eta_interval(&[0, 0, 0, 1], 1000, 0.95).unwrap();
+        let half = stats::student_t_quantile(0.975, 3) * 2.5e-4;
+        assert_eq!(low, 0.0);
+        assert!((high - (2.5e-4 + half)).abs() < 1e-15, "{high}");
+        // All steps sparking in three of four repetitions: the upper bound is clipped at 1.
+        let (_, high) = eta_interval(&[1000, 1000, 1000, 0], 1000, 0.95).unwrap();
+        assert_eq!(high, 1.0);
     }
 }
