@@ -11,42 +11,21 @@ current → spark kernel, arcs, location map, dynamics cache), :mod:`.run` (:fun
 
 from __future__ import annotations
 
-from .store import ProgressBar, StoreWarning, Study, case_key
-from .paper import PAPER_STATE_CURRENTS_A
-from .tables import (
-    contact_resistance_grid,
-    current_table,
-    fig20_comparison,
-    fig20_summary,
-    infer_state_rates,
-    kernel_consistency,
-    material_table,
-    paper_inconsistency,
-    rescale_force,
-    table7_materials,
-    threshold_force_n,
-)
+from . import tables
 from .chain import dynamics_key, run_case
+from .paper import PAPER_STATE_CURRENTS_A
 from .run import run_study
+from .store import ProgressBar, StoreWarning, Study, case_key
+from .tables import *  # noqa: F403  (the paper's tables: tables.__all__)
 
 __all__ = [
     "Study",
     "case_key",
     "ProgressBar",
     "StoreWarning",
-    "material_table",
-    "table7_materials",
-    "current_table",
-    "contact_resistance_grid",
-    "fig20_comparison",
-    "fig20_summary",
-    "infer_state_rates",
-    "rescale_force",
-    "kernel_consistency",
-    "threshold_force_n",
-    "paper_inconsistency",
     "PAPER_STATE_CURRENTS_A",
     "dynamics_key",
     "run_case",
     "run_study",
+    *tables.__all__,
 ]
