@@ -7,6 +7,7 @@ use faer::Mat;
 use faer::linalg::solvers::Solve;
 use pcspark_core::Error;
 use pcspark_core::dynamics::catenary::Catenary;
+use pcspark_core::dynamics::config::Stepping;
 use pcspark_core::dynamics::filter::low_pass;
 use pcspark_core::dynamics::{Config, Model, Run, RunOutput, en50318, statics};
 
@@ -424,65 +425,88 @@ fn irregularity_response_is_linear_for_small_amplitudes_and_a_table_is_equivalen
 /// catenary at 320 km/h with the validation's numerics (h = 0.25 m, Δt = 0.5 ms), run once.
 fn exact_5_span_reference() -> &'static (Model, RunOutput) {
     static REFERENCE: std::sync::OnceLock<(Model, RunOutput)> = std::sync::OnceLock::new();
-    REFERENCE.get_or_init(|| run(&short_2018(5, 0.25, 5e-4), 320.0))
+    REFERENCE.get_or_init(|| {
+        let mut c = short_2018(5, 0.25, 5e-4);
+        c.simulation.stepping = Stepping::Converged;
+        run(&c, 320.0)
+    })
+}
+
+/// The issue 9 acceptance of a faster path `b` against the reference `a`: mean, σ, σ 0–5/5–20
+/// Hz within 0.5 %, F_m ± 3σ within 0.5 % of F_m (F_m − 3σ can be near zero, −19.6 N here:
+/// relative to itself the measure is meaningless), actual max/min within `max_min_n` (the
+/// issue: 1 N), support uplift within 0.5 mm, the same contact loss.
+fn assert_within_issue_9_tolerances(a: &(Model, RunOutput), b: &(Model, RunOutput), max_min_n: f64) {
+    assert_eq!(a.0.free_dofs(), b.0.free_dofs());
+    let (sa, sb) = (
+        en50318::statistics(&a.0, &a.1, 0),
+        en50318::statistics(&b.0, &b.1, 0),
+    );
+    let relative = [
+        (sa.mean_n, sb.mean_n, "mean", sa.mean_n),
+        (sa.std_n, sb.std_n, "σ", sa.std_n),
+        (sa.std_0_5hz_n, sb.std_0_5hz_n, "σ 0–5 Hz", sa.std_0_5hz_n),
+        (sa.std_5_20hz_n, sb.std_5_20hz_n, "σ 5–20 Hz", sa.std_5_20hz_n),
+        (sa.stat_max_n, sb.stat_max_n, "F_m + 3σ", sa.mean_n),
+        (sa.stat_min_n, sb.stat_min_n, "F_m − 3σ", sa.mean_n),
+    ];
+    for (x, y, what, of) in relative {
+        assert!(
+            (x - y).abs() <= 0.005 * of.abs(),
+            "{what}: reference {x:.3} vs {y:.3}\n{sa:?}\n{sb:?}"
+        );
+    }
+    for (x, y, what) in [(sa.max_n, sb.max_n, "max"), (sa.min_n, sb.min_n, "min")] {
+        assert!(
+            (x - y).abs() <= max_min_n,
+            "{what}: reference {x:.3} vs {y:.3}"
+        );
+    }
+    let uplift = (sa.uplift_support_max_mm - sb.uplift_support_max_mm).abs();
+    assert!(uplift <= 0.5, "support uplift differs by {uplift:.3} mm");
+    assert_eq!(sa.contact_loss_pct, sb.contact_loss_pct);
+}
+
+/// Mean residual checks per step of a run.
+fn mean_iterations(o: &RunOutput) -> f64 {
+    o.iterations.iter().map(|&i| f64::from(i)).sum::<f64>() / o.iterations.len() as f64
 }
 
 #[test]
 fn linearised_cables_reproduce_the_exact_statistics() {
     // Linearising the wires about the static state neglects the change of their tension with
     // the dynamic stretch, of second order in the wire slopes and displacements; droppers and
-    // contact stay exact. The issue's acceptance: mean, σ, σ 0–5/5–20 Hz within 0.5 %, F_m ± 3σ
-    // within 0.5 % of F_m (F_m − 3σ is near zero here, −19.6 N: relative to itself the measure
-    // is meaningless), actual max/min within 1 N, support uplift within 0.5 mm, the same contact
-    // loss. Observed: mean 0.002 %, σ 0.09 %, F_m − 3σ 0.17 N, max/min 0.3/0.7 N, 0.005 mm.
+    // contact stay exact. Observed: mean 0.002 %, σ 0.09 %, F_m − 3σ 0.17 N, max/min 0.3/0.7 N,
+    // 0.005 mm.
     let a = exact_5_span_reference();
     let mut lin = short_2018(5, 0.25, 5e-4);
     lin.simulation.linearised_cables = true;
     let b = run(&lin, 320.0);
-    assert_eq!(a.0.free_dofs(), b.0.free_dofs());
-    let (sa, sb) = (
-        en50318::statistics(&a.0, &a.1, 0),
-        en50318::statistics(&b.0, &b.1, 0),
-    );
-    for (x, y, what) in [
-        (sa.mean_n, sb.mean_n, "mean"),
-        (sa.std_n, sb.std_n, "σ"),
-        (sa.std_0_5hz_n, sb.std_0_5hz_n, "σ 0–5 Hz"),
-        (sa.std_5_20hz_n, sb.std_5_20hz_n, "σ 5–20 Hz"),
-    ] {
-        assert!(
-            (x - y).abs() <= 0.005 * x.abs(),
-            "{what}: exact {x:.3} vs linearised {y:.3}\n{sa:?}\n{sb:?}"
-        );
-    }
-    for (x, y, what) in [
-        (sa.stat_max_n, sb.stat_max_n, "F_m + 3σ"),
-        (sa.stat_min_n, sb.stat_min_n, "F_m − 3σ"),
-    ] {
-        assert!(
-            (x - y).abs() <= 0.005 * sa.mean_n,
-            "{what}: exact {x:.3} vs linearised {y:.3}\n{sa:?}\n{sb:?}"
-        );
-    }
-    for (x, y, what) in [(sa.max_n, sb.max_n, "max"), (sa.min_n, sb.min_n, "min")] {
-        assert!(
-            (x - y).abs() <= 1.0,
-            "{what}: exact {x:.3} vs linearised {y:.3}"
-        );
-    }
-    let uplift = (sa.uplift_support_max_mm - sb.uplift_support_max_mm).abs();
-    assert!(uplift <= 0.5, "support uplift differs by {uplift:.3} mm");
-    assert_eq!(sa.contact_loss_pct, sb.contact_loss_pct);
+    assert_within_issue_9_tolerances(a, &b, 1.0);
     // One element pass and one solve per step when no dropper changes state: at most two
     // residual checks on average (the exact elements need about three).
-    let mean_its = |o: &RunOutput| {
-        o.iterations.iter().map(|&i| f64::from(i)).sum::<f64>() / o.iterations.len() as f64
-    };
-    let (ia, ib) = (mean_its(&a.1), mean_its(&b.1));
+    let (ia, ib) = (mean_iterations(&a.1), mean_iterations(&b.1));
     assert!(
         ib < ia - 0.5,
         "residual checks per step: exact {ia:.2}, linearised {ib:.2}"
     );
+}
+
+#[test]
+fn one_pass_stepping_reproduces_the_converged_statistics() {
+    // The one-pass stepping evaluates the exact cable forces once per step and carries their
+    // change over the update (≈ 2–35 N along track, < 0.1 N vertically, measured on the 2002
+    // case) into the next step. The equilibrium defect it leaves is of the order of the
+    // converged stepping's own residual vertically, so the statistics must agree far inside
+    // the issue's tolerances: 0.05 N on the actual max/min here (observed 2002/2018 full
+    // length: 0.02 / 0.004 N).
+    let a = exact_5_span_reference();
+    let mut c = short_2018(5, 0.25, 5e-4);
+    c.simulation.stepping = Stepping::OnePass;
+    let b = run(&c, 320.0);
+    assert_within_issue_9_tolerances(a, &b, 0.05);
+    let (ia, ib) = (mean_iterations(&a.1), mean_iterations(&b.1));
+    assert!(ib <= 2.01 && ia > 2.9, "residual checks per step: converged {ia:.2}, one-pass {ib:.2}");
 }
 
 #[test]

@@ -219,6 +219,27 @@ pub struct SimulationConfig {
     /// 1.7 N on an actual extreme, 0.8 % on σ 5–20 Hz of a trailing pantograph: docs/dynamics.md).
     #[serde(default)]
     pub linearised_cables: bool,
+    /// How the geometrically exact cable forces are iterated in a step (issue 9): `"one-pass"`
+    /// evaluates them once per step, at the predictor, and carries their change over the step's
+    /// update into the next step's residual (contact and droppers are still iterated to the
+    /// tolerance, [`super::linear`]); `"converged"` (the reference) re-evaluates the whole
+    /// residual after every update until it is within the tolerance. Linear cables (the
+    /// linearised and the vertical-plane models) need one pass either way; a run in wind
+    /// always iterates to convergence.
+    #[serde(default)]
+    pub stepping: Stepping,
+}
+
+/// The modified-Newton stepping of the exact cables ([`SimulationConfig::stepping`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Stepping {
+    /// One element pass per step (the default: the EN 50318 statistics agree with
+    /// `Converged` within 0.01 % and 0.02 N, docs/dynamics.md, at about half the run time).
+    #[default]
+    OnePass,
+    /// The full residual iterated to the tolerance (the reference).
+    Converged,
 }
 
 fn default_filter_hz() -> f64 {

@@ -107,6 +107,16 @@ impl Linearised {
         slack
     }
 
+    /// Record N_d and the slack state of every dropper at `u` in `rem` (the exact cables'
+    /// one-pass stepping, whose internal force comes from the exact elements).
+    pub fn record_droppers(&self, s: &Structure, u: &[f64], rem: &mut Remainder) {
+        for (k, d) in self.droppers.iter().enumerate() {
+            let (f, is_slack) = self.correction(s, d, u);
+            rem.nonlinear[k] = f;
+            rem.slack[k] = is_slack;
+        }
+    }
+
     /// N_d(u) on the dropper's second node, and whether it is slack.
     fn correction(&self, s: &Structure, d: &DropperBasis, u: &[f64]) -> ([f64; 3], bool) {
         let st = bar_state(s, d.bar, u);
@@ -138,9 +148,9 @@ pub struct Remainder {
 }
 
 impl Remainder {
-    /// Scratch for the droppers of `lin` (none for the exact model).
-    pub fn new(lin: Option<&Linearised>) -> Remainder {
-        let n = lin.map_or(0, Linearised::dropper_count);
+    /// Scratch for the droppers of `lin`.
+    pub fn new(lin: &Linearised) -> Remainder {
+        let n = lin.dropper_count();
         Remainder {
             nonlinear: vec![[0.0; 3]; n],
             slack: vec![false; n],

@@ -4,7 +4,7 @@
 
 use super::aero::AeroLoad;
 use super::catenary::Catenary;
-use super::config::Config;
+use super::config::{Config, Stepping};
 use super::contact::{ActiveContact, ContactNewton, penalty_force_n};
 use super::integrator::{Newmark, State, check_finite};
 use super::irregularity;
@@ -37,9 +37,13 @@ pub struct Model {
     free: Vec<usize>,
     /// Tangent blocks of the bars at the static equilibrium (stiffness-proportional damping).
     reference_blocks: Vec<[[f64; 3]; 3]>,
-    /// The linearised internal force when the model is linear apart from droppers and contact
-    /// (linearised cables or the vertical-plane model): one solve per step.
-    linear: Option<Linearised>,
+    /// The droppers' linearisation (the remainder of the one-pass stepping) and the linearised
+    /// internal force when the cables are linear (linearised cables or the vertical-plane model).
+    linear: Linearised,
+    /// The cables are linearised ([`super::linear`]).
+    linear_cables: bool,
+    /// One element pass per step ([`Run::step_one_pass`]) rather than iterating to convergence.
+    one_pass: bool,
     k_eff: SymMatrix,
     newmark: Newmark,
     /// Initial height of every head (at q = 0), m.
@@ -123,11 +127,11 @@ impl Model {
         )?;
         let monitor_nodes = monitor_nodes(config, &catenary);
         let free = (0..dofs).filter(|&i| !fixed[i]).collect();
-        let linear = (config.simulation.linearised_cables || config.simulation.vertical_plane)
-            .then(|| {
-                let dropper_bars: Vec<usize> = catenary.droppers.iter().map(|d| d.bar).collect();
-                Linearised::new(&catenary.structure, &dropper_bars, &reference_blocks)
-            });
+        let linear_cables = config.simulation.linearised_cables || config.simulation.vertical_plane;
+        let one_pass =
+            aero.is_none() && (linear_cables || config.simulation.stepping == Stepping::OnePass);
+        let dropper_bars: Vec<usize> = catenary.droppers.iter().map(|d| d.bar).collect();
+        let linear = Linearised::new(&catenary.structure, &dropper_bars, &reference_blocks);
         Ok(Model {
             config: config.clone(),
             catenary,
@@ -139,6 +143,8 @@ impl Model {
             free,
             reference_blocks,
             linear,
+            linear_cables,
+            one_pass,
             k_eff,
             newmark,
             head_z0_m,
@@ -290,20 +296,14 @@ impl Model {
         }
         let s = &self.catenary.structure;
         let beta = self.config.catenary.damping.beta_s;
-        let slack = match &self.linear {
-            Some(lin) => lin.add_forces(
-                s,
-                &self.reference_blocks,
-                &st.u,
-                &st.v,
-                beta,
-                remainder,
-                r_cat,
-            ),
-            None => {
-                s.add_tangent_product(&self.reference_blocks, |i| st.v[i], beta, r_cat);
-                s.add_internal_force(&st.u[..n_cat], r_cat)
-            }
+        let blocks = &self.reference_blocks;
+        let slack = if self.linear_cables {
+            self.linear
+                .add_forces(s, blocks, &st.u, &st.v, beta, remainder, r_cat)
+        } else {
+            s.add_tangent_product(blocks, |i| st.v[i], beta, r_cat);
+            self.linear.record_droppers(s, &st.u, remainder);
+            s.add_internal_force(&st.u[..n_cat], r_cat)
         };
         for p in &self.pantographs {
             p.add_chain_force(&p.stiffness_n_m, &st.u, r);
@@ -539,7 +539,7 @@ impl<'m> Run<'m> {
         let mut residual = vec![0.0; n];
         let mut forces = vec![0.0; model.pantographs.len()];
         let mut active = Vec::new();
-        let mut remainder = Remainder::new(model.linear.as_ref());
+        let mut remainder = Remainder::new(&model.linear);
         model.residual(
             &state,
             0.0,
@@ -615,12 +615,10 @@ impl<'m> Run<'m> {
 
     /// One Newmark step with modified-Newton iterations.
     pub fn step(&mut self) -> Result<()> {
-        // In wind, the aerodynamic load depends on the wire velocities and K_eff is the tangent
-        // at the mean-wind state: the one-solve stepping's remainder would miss both, so the
-        // full residual is evaluated after every update (with either element).
-        match (&self.model.linear, &self.model.aero) {
-            (Some(lin), None) => self.step_linearised(lin),
-            _ => self.step_full(),
+        if self.model.one_pass {
+            self.step_one_pass()
+        } else {
+            self.step_full()
         }
     }
 
@@ -661,10 +659,13 @@ impl<'m> Run<'m> {
         Err(not_converged(t, m))
     }
 
-    /// The linearised model ([`super::linear`]): the full residual once at the predictor, then
-    /// updates whose residual is the droppers' and the contact's remainder only.
-    fn step_linearised(&mut self, lin: &Linearised) -> Result<()> {
+    /// One element pass per step ([`super::linear`]): the full residual once at the predictor,
+    /// then updates whose residual is the droppers' and the contact's remainder only. With
+    /// linear cables the remainder is the whole residual; with exact cables their change over
+    /// the update (second order in the wires' dynamic slopes) enters the next step's residual.
+    fn step_one_pass(&mut self) -> Result<()> {
         let m = self.model;
+        let lin = &m.linear;
         let nm = m.newmark;
         let t = self.begin_step();
         let (prev, st) = (&self.previous, &mut self.state);
