@@ -436,7 +436,11 @@ fn exact_5_span_reference() -> &'static (Model, RunOutput) {
 /// Hz within 0.5 %, F_m ± 3σ within 0.5 % of F_m (F_m − 3σ can be near zero, −19.6 N here:
 /// relative to itself the measure is meaningless), actual max/min within `max_min_n` (the
 /// issue: 1 N), support uplift within 0.5 mm, the same contact loss.
-fn assert_within_issue_9_tolerances(a: &(Model, RunOutput), b: &(Model, RunOutput), max_min_n: f64) {
+fn assert_within_issue_9_tolerances(
+    a: &(Model, RunOutput),
+    b: &(Model, RunOutput),
+    max_min_n: f64,
+) {
     assert_eq!(a.0.free_dofs(), b.0.free_dofs());
     let (sa, sb) = (
         en50318::statistics(&a.0, &a.1, 0),
@@ -446,7 +450,12 @@ fn assert_within_issue_9_tolerances(a: &(Model, RunOutput), b: &(Model, RunOutpu
         (sa.mean_n, sb.mean_n, "mean", sa.mean_n),
         (sa.std_n, sb.std_n, "σ", sa.std_n),
         (sa.std_0_5hz_n, sb.std_0_5hz_n, "σ 0–5 Hz", sa.std_0_5hz_n),
-        (sa.std_5_20hz_n, sb.std_5_20hz_n, "σ 5–20 Hz", sa.std_5_20hz_n),
+        (
+            sa.std_5_20hz_n,
+            sb.std_5_20hz_n,
+            "σ 5–20 Hz",
+            sa.std_5_20hz_n,
+        ),
         (sa.stat_max_n, sb.stat_max_n, "F_m + 3σ", sa.mean_n),
         (sa.stat_min_n, sb.stat_min_n, "F_m − 3σ", sa.mean_n),
     ];
@@ -506,7 +515,31 @@ fn one_pass_stepping_reproduces_the_converged_statistics() {
     let b = run(&c, 320.0);
     assert_within_issue_9_tolerances(a, &b, 0.05);
     let (ia, ib) = (mean_iterations(&a.1), mean_iterations(&b.1));
-    assert!(ib <= 2.01 && ia > 2.9, "residual checks per step: converged {ia:.2}, one-pass {ib:.2}");
+    let steps = b.1.time_s.len();
+    assert!(
+        ib < ia - 0.5 && b.1.converged_steps < steps / 5,
+        "residual checks per step: converged {ia:.2}, one-pass {ib:.2}; {} of {steps} steps iterated",
+        b.1.converged_steps
+    );
+}
+
+#[test]
+fn one_pass_steps_beyond_their_stability_bound_are_iterated_to_convergence() {
+    // Δt = 2 ms on h = 0.5 m: the lagged change of the cables' tangent has ω·Δt > 2 (a one-pass
+    // run of this case grows without bound within 0.6 s), so nearly every step is iterated and
+    // the run equals the converged one to the tolerance's effect (observed 4e-4 N on max).
+    let mut c = short_2018(5, 0.5, 2e-3);
+    c.simulation.stepping = Stepping::Converged;
+    let a = run(&c, 320.0);
+    c.simulation.stepping = Stepping::OnePass;
+    let b = run(&c, 320.0);
+    let steps = b.1.time_s.len();
+    assert!(
+        b.1.converged_steps > steps * 9 / 10,
+        "{} of {steps} steps iterated",
+        b.1.converged_steps
+    );
+    assert_within_issue_9_tolerances(&a, &b, 0.01);
 }
 
 #[test]

@@ -12,6 +12,7 @@ use super::linear::{Linearised, Remainder};
 use super::pantograph::Pantograph;
 use super::sparse::{Cholesky, SymMatrix};
 use super::statics::{self, add_fixed_diagonal};
+use super::structure::Structure;
 use crate::check;
 use crate::error::{Error, Result};
 use crate::limits;
@@ -44,6 +45,8 @@ pub struct Model {
     linear_cables: bool,
     /// One element pass per step ([`Run::step_one_pass`]) rather than iterating to convergence.
     one_pass: bool,
+    /// The stability bound of the one-pass stepping with exact cables ([`LagBound`]).
+    lag_bound: Option<LagBound>,
     k_eff: SymMatrix,
     newmark: Newmark,
     /// Initial height of every head (at q = 0), m.
@@ -132,6 +135,8 @@ impl Model {
             aero.is_none() && (linear_cables || config.simulation.stepping == Stepping::OnePass);
         let dropper_bars: Vec<usize> = catenary.droppers.iter().map(|d| d.bar).collect();
         let linear = Linearised::new(&catenary.structure, &dropper_bars, &reference_blocks);
+        let lag_bound = (one_pass && !linear_cables)
+            .then(|| LagBound::new(&catenary.structure, config.simulation.dt_s));
         Ok(Model {
             config: config.clone(),
             catenary,
@@ -145,6 +150,7 @@ impl Model {
             linear,
             linear_cables,
             one_pass,
+            lag_bound,
             k_eff,
             newmark,
             head_z0_m,
@@ -319,6 +325,57 @@ impl Model {
             }
         }
         slack
+    }
+}
+
+/// The stability bound of the one-pass stepping with exact cables. It treats the change of the
+/// cables' tangent since the static state, K_t(u) − K₀, explicitly (at the predictor), like a
+/// central-difference step; for a bar rotated by φ from its static direction that change is
+/// (E·A/L₀)·(n nᵀ − n₀ n₀ᵀ), of norm (E·A/L₀)·sin φ, and its zig-zag mode on the node masses m
+/// has ω² = 4·(E·A/L₀)·sin φ/m. Central differences are stable for ω·Δt < 2, i.e. for
+/// ρ = (E·A/L₀)·sin φ·Δt²/m < 1 (measured: runs with max ρ ≤ 1.2 stay stable, runs at ρ ≈ 1.4–2.9
+/// for long grow without bound). A step is taken in one pass only while max ρ over the cable
+/// elements, at the start of the step, is below [`LagBound::LIMIT`]; otherwise it is iterated to
+/// convergence, which has no such bound.
+#[derive(Debug, Clone, PartialEq)]
+struct LagBound {
+    /// Per cable element: its index, static unit direction n₀ and (E·A/L₀)·Δt²/m.
+    bars: Vec<(usize, [f64; 3], f64)>,
+}
+
+impl LagBound {
+    /// The largest ρ of a step taken in one pass (ω·Δt ≤ 1.8, against the limit 2).
+    const LIMIT: f64 = 0.81;
+
+    fn new(s: &Structure, dt_s: f64) -> LagBound {
+        let zero = vec![0.0; s.dofs()];
+        let bars = s
+            .bars
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| !b.tension_only)
+            .filter_map(|(k, b)| {
+                let m = s.mass_kg[b.nodes[0]].min(s.mass_kg[b.nodes[1]]);
+                let st = b.state(
+                    &s.position(&zero, b.nodes[0]),
+                    &s.position(&zero, b.nodes[1]),
+                );
+                (m > 0.0).then(|| (k, st.n, b.ea_n / b.l0_m * dt_s * dt_s / m))
+            })
+            .collect();
+        LagBound { bars }
+    }
+
+    /// max ρ over the cable elements at displacements `u`.
+    fn ratio(&self, s: &Structure, u: &[f64]) -> f64 {
+        self.bars.iter().fold(0.0f64, |worst, &(k, n0, c)| {
+            let [a, b] = s.bars[k].nodes;
+            let (pa, pb) = (s.position(u, a), s.position(u, b));
+            let d = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
+            let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            let dot = d[0] * n0[0] + d[1] * n0[1] + d[2] * n0[2];
+            worst.max(c * (1.0 - dot * dot / dd).max(0.0).sqrt())
+        })
     }
 }
 
@@ -510,6 +567,9 @@ pub struct RunOutput {
     pub monitor_lateral_m: Vec<Vec<f64>>,
     /// Per monitored node: vertical displacement from the calm static state, m.
     pub monitor_vertical_m: Vec<Vec<f64>>,
+    /// Steps of a one-pass run iterated to convergence instead, because the cables had rotated
+    /// beyond the one-pass stability bound (`simulation.stepping`).
+    pub converged_steps: usize,
 }
 
 /// A run in progress: the model, the state, the scratch and the records.
@@ -615,9 +675,17 @@ impl<'m> Run<'m> {
 
     /// One Newmark step with modified-Newton iterations.
     pub fn step(&mut self) -> Result<()> {
-        if self.model.one_pass {
+        let m = self.model;
+        let bounded = m
+            .lag_bound
+            .as_ref()
+            .is_none_or(|b| b.ratio(&m.catenary.structure, &self.state.u) < LagBound::LIMIT);
+        if m.one_pass && bounded {
             self.step_one_pass()
         } else {
+            if m.one_pass {
+                self.output.converged_steps += 1;
+            }
             self.step_full()
         }
     }
