@@ -45,7 +45,12 @@ pub struct BarState {
 impl Bar {
     /// Length, direction and axial force at positions `a`, `b` of its two nodes.
     pub fn state(&self, a: &[f64; 3], b: &[f64; 3]) -> BarState {
-        let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        self.state_of_chord(&[b[0] - a[0], b[1] - a[1], b[2] - a[2]])
+    }
+
+    /// Length, direction and axial force for the chord `d` from its first to its second node.
+    #[inline]
+    pub fn state_of_chord(&self, d: &[f64; 3]) -> BarState {
         let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
         let n = [d[0] / l, d[1] / l, d[2] / l];
         let force = self.ea_n * (l - self.l0_m) / self.l0_m;

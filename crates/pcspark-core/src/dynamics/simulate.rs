@@ -45,8 +45,8 @@ pub struct Model {
     linear_cables: bool,
     /// One element pass per step ([`Run::step_one_pass`]) rather than iterating to convergence.
     one_pass: bool,
-    /// The stability bound of the one-pass stepping with exact cables ([`LagBound`]).
-    lag_bound: Option<LagBound>,
+    /// The stability bound of the one-pass stepping with exact cables.
+    lag_bound: LagBound,
     k_eff: SymMatrix,
     newmark: Newmark,
     /// Initial height of every head (at q = 0), m.
@@ -135,8 +135,7 @@ impl Model {
             aero.is_none() && (linear_cables || config.simulation.stepping == Stepping::OnePass);
         let dropper_bars: Vec<usize> = catenary.droppers.iter().map(|d| d.bar).collect();
         let linear = Linearised::new(&catenary.structure, &dropper_bars, &reference_blocks);
-        let lag_bound = (one_pass && !linear_cables)
-            .then(|| LagBound::new(&catenary.structure, config.simulation.dt_s));
+        let lag_bound = LagBound::new(&catenary.structure, config.simulation.dt_s);
         Ok(Model {
             config: config.clone(),
             catenary,
@@ -289,7 +288,7 @@ impl Model {
         r: &mut [f64],
         active: &mut Vec<ActiveContact>,
         remainder: &mut Remainder,
-    ) -> usize {
+    ) -> Pass {
         let n_cat = self.catenary.structure.dofs();
         let alpha = self.config.catenary.damping.alpha_1_s;
         let (r_cat, r_panto) = r.split_at_mut(n_cat);
@@ -303,13 +302,19 @@ impl Model {
         let s = &self.catenary.structure;
         let beta = self.config.catenary.damping.beta_s;
         let blocks = &self.reference_blocks;
-        let slack = if self.linear_cables {
-            self.linear
-                .add_forces(s, blocks, &st.u, &st.v, beta, remainder, r_cat)
+        let pass = if self.linear_cables {
+            let slack = self
+                .linear
+                .add_forces(s, blocks, &st.u, &st.v, beta, remainder, r_cat);
+            Pass {
+                slack,
+                rotation: 0.0,
+            }
         } else {
-            s.add_tangent_product(blocks, |i| st.v[i], beta, r_cat);
             self.linear.record_droppers(s, &st.u, remainder);
-            s.add_internal_force(&st.u[..n_cat], r_cat)
+            let coef = &self.lag_bound.coef;
+            let (slack, rotation) = s.add_dynamic_force(blocks, &st.u, &st.v, beta, coef, r_cat);
+            Pass { slack, rotation }
         };
         for p in &self.pantographs {
             p.add_chain_force(&p.stiffness_n_m, &st.u, r);
@@ -324,7 +329,7 @@ impl Model {
                 *ri = 0.0;
             }
         }
-        slack
+        pass
     }
 }
 
@@ -335,12 +340,12 @@ impl Model {
 /// has ω² = 4·(E·A/L₀)·sin φ/m. Central differences are stable for ω·Δt < 2, i.e. for
 /// ρ = (E·A/L₀)·sin φ·Δt²/m < 1 (measured: runs with max ρ ≤ 1.2 stay stable, runs at ρ ≈ 1.4–2.9
 /// for long grow without bound). A step is taken in one pass only while max ρ over the cable
-/// elements, at the start of the step, is below [`LagBound::LIMIT`]; otherwise it is iterated to
-/// convergence, which has no such bound.
+/// elements, from the last element pass, is below [`LagBound::LIMIT`]; otherwise it is iterated
+/// to convergence, which has no such bound.
 #[derive(Debug, Clone, PartialEq)]
 struct LagBound {
-    /// Per cable element: its index, static unit direction n₀ and (E·A/L₀)·Δt²/m.
-    bars: Vec<(usize, [f64; 3], f64)>,
+    /// Per bar: (E·A/L₀)·Δt²/m (0 for the droppers, whose change is iterated).
+    coef: Vec<f64>,
 }
 
 impl LagBound {
@@ -348,35 +353,29 @@ impl LagBound {
     const LIMIT: f64 = 0.81;
 
     fn new(s: &Structure, dt_s: f64) -> LagBound {
-        let zero = vec![0.0; s.dofs()];
-        let bars = s
+        let coef = s
             .bars
             .iter()
-            .enumerate()
-            .filter(|(_, b)| !b.tension_only)
-            .filter_map(|(k, b)| {
+            .map(|b| {
                 let m = s.mass_kg[b.nodes[0]].min(s.mass_kg[b.nodes[1]]);
-                let st = b.state(
-                    &s.position(&zero, b.nodes[0]),
-                    &s.position(&zero, b.nodes[1]),
-                );
-                (m > 0.0).then(|| (k, st.n, b.ea_n / b.l0_m * dt_s * dt_s / m))
+                if b.tension_only || m <= 0.0 {
+                    0.0
+                } else {
+                    b.ea_n / b.l0_m * dt_s * dt_s / m
+                }
             })
             .collect();
-        LagBound { bars }
+        LagBound { coef }
     }
+}
 
-    /// max ρ over the cable elements at displacements `u`.
-    fn ratio(&self, s: &Structure, u: &[f64]) -> f64 {
-        self.bars.iter().fold(0.0f64, |worst, &(k, n0, c)| {
-            let [a, b] = s.bars[k].nodes;
-            let (pa, pb) = (s.position(u, a), s.position(u, b));
-            let d = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
-            let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-            let dot = d[0] * n0[0] + d[1] * n0[1] + d[2] * n0[2];
-            worst.max(c * (1.0 - dot * dot / dd).max(0.0).sqrt())
-        })
-    }
+/// What one evaluation of the residual found besides the residual itself.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Pass {
+    /// Slack droppers.
+    slack: usize,
+    /// max ρ of [`LagBound`] (0 with linear cables).
+    rotation: f64,
 }
 
 /// Duration of a run of `config` at `speed_m_s`: until the trailing pantograph reaches the end.
@@ -584,6 +583,8 @@ pub struct Run<'m> {
     contact_newton: ContactNewton,
     /// Droppers' nonlinear forces of the linearised model (empty for exact cables).
     remainder: Remainder,
+    /// max ρ of the one-pass stability bound at the last element pass.
+    rotation: f64,
     /// The records so far.
     pub output: RunOutput,
 }
@@ -600,7 +601,7 @@ impl<'m> Run<'m> {
         let mut forces = vec![0.0; model.pantographs.len()];
         let mut active = Vec::new();
         let mut remainder = Remainder::new(&model.linear);
-        model.residual(
+        let pass = model.residual(
             &state,
             0.0,
             &mut forces,
@@ -643,6 +644,7 @@ impl<'m> Run<'m> {
             active,
             contact_newton,
             remainder,
+            rotation: pass.rotation,
             output,
         };
         run.record(0);
@@ -676,11 +678,7 @@ impl<'m> Run<'m> {
     /// One Newmark step with modified-Newton iterations.
     pub fn step(&mut self) -> Result<()> {
         let m = self.model;
-        let bounded = m
-            .lag_bound
-            .as_ref()
-            .is_none_or(|b| b.ratio(&m.catenary.structure, &self.state.u) < LagBound::LIMIT);
-        if m.one_pass && bounded {
+        if m.one_pass && self.rotation < LagBound::LIMIT {
             self.step_one_pass()
         } else {
             if m.one_pass {
@@ -707,7 +705,7 @@ impl<'m> Run<'m> {
                 st.a[i] = a;
                 st.v[i] = v;
             }
-            let slack = m.residual(
+            let pass = m.residual(
                 st,
                 t,
                 &mut self.forces,
@@ -715,8 +713,9 @@ impl<'m> Run<'m> {
                 &mut self.active,
                 &mut self.remainder,
             );
+            self.rotation = pass.rotation;
             if self.converged(t, self.largest_free_residual())? {
-                self.accept(slack, iteration);
+                self.accept(pass.slack, iteration);
                 return Ok(());
             }
             self.newton_correction();
@@ -744,7 +743,7 @@ impl<'m> Run<'m> {
             st.a[i] = a;
             st.v[i] = v;
         }
-        let mut slack = m.residual(
+        let pass = m.residual(
             st,
             t,
             &mut self.forces,
@@ -752,6 +751,8 @@ impl<'m> Run<'m> {
             &mut self.active,
             &mut self.remainder,
         );
+        self.rotation = pass.rotation;
+        let mut slack = pass.slack;
         let mut worst = self.largest_free_residual();
         let s = &m.catenary.structure;
         let (ca, cv) = (nm.mass_coef(), nm.damping_coef());

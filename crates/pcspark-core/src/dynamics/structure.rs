@@ -94,6 +94,52 @@ impl Structure {
         slack
     }
 
+    /// out += f_int(u) + β·K₀·v in one pass over the elements: the exact internal force and the
+    /// stiffness-proportional damping force (`blocks` the bar tangents of K₀; chords, bends and
+    /// springs are linear, so theirs is their force at X + u + β·v). Returns the number of slack
+    /// tension-only bars and max over the bars of `rotation_coef[bar]`·sin φ, φ the bar's
+    /// rotation from its reference direction (the one-pass stepping's stability measure).
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_dynamic_force(
+        &self,
+        blocks: &[[[f64; 3]; 3]],
+        u: &[f64],
+        v: &[f64],
+        beta_s: f64,
+        rotation_coef: &[f64],
+        out: &mut [f64],
+    ) -> (usize, f64) {
+        let (mut slack, mut rotation2) = (0, 0.0f64);
+        for ((bar, k), &c) in self.bars.iter().zip(blocks).zip(rotation_coef) {
+            let [a, b] = bar.nodes;
+            let (xa, xb) = (self.coords[a], self.coords[b]);
+            let d0: [f64; 3] = std::array::from_fn(|i| xb[i] - xa[i]);
+            let d: [f64; 3] = std::array::from_fn(|i| d0[i] + u[3 * b + i] - u[3 * a + i]);
+            let dv: [f64; 3] = std::array::from_fn(|i| v[3 * b + i] - v[3 * a + i]);
+            let s = bar.state_of_chord(&d);
+            slack += usize::from(s.slack);
+            let dot = d0[0] * s.n[0] + d0[1] * s.n[1] + d0[2] * s.n[2];
+            let l0 = d0[0] * d0[0] + d0[1] * d0[1] + d0[2] * d0[2];
+            rotation2 = rotation2.max(c * c * (1.0 - dot * dot / l0));
+            for i in 0..3 {
+                let damping = k[i][0] * dv[0] + k[i][1] * dv[1] + k[i][2] * dv[2];
+                let f = s.force_n * s.n[i] + beta_s * damping;
+                out[3 * a + i] -= f;
+                out[3 * b + i] += f;
+            }
+        }
+        let w = |n: usize, axis: usize| {
+            let i = 3 * n + axis;
+            self.coords[n][axis] + u[i] + beta_s * v[i]
+        };
+        self.add_chord_force(|n| w(n, 2), 1.0, out);
+        self.add_bending_force(w, 1.0, out);
+        for s in &self.springs {
+            out[s.dof] += s.stiffness_n_m * (u[s.dof] + beta_s * v[s.dof]);
+        }
+        (slack, rotation2.max(0.0).sqrt())
+    }
+
     /// Transverse axes of the bending stencils: lateral and vertical, or vertical only.
     fn bend_axes(&self) -> std::ops::Range<usize> {
         if self.vertical_only { 2..3 } else { 1..3 }
