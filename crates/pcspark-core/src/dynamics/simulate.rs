@@ -35,7 +35,7 @@ pub struct Model {
     load_n: Vec<f64>,
     fixed: Vec<bool>,
     /// The free degrees of freedom, ascending (fixed ones stay at rest: the stepping skips them).
-    free: Vec<usize>,
+    free: FreeDofs,
     /// Tangent blocks of the bars at the static equilibrium (stiffness-proportional damping).
     reference_blocks: Vec<[[f64; 3]; 3]>,
     /// The droppers' linearisation (the remainder of the one-pass stepping) and the linearised
@@ -129,7 +129,7 @@ impl Model {
             k_state,
         )?;
         let monitor_nodes = monitor_nodes(config, &catenary);
-        let free = (0..dofs).filter(|&i| !fixed[i]).collect();
+        let free = FreeDofs::new(&fixed);
         let linear_cables = config.simulation.linearised_cables || config.simulation.vertical_plane;
         let one_pass =
             aero.is_none() && (linear_cables || config.simulation.stepping == Stepping::OnePass);
@@ -166,7 +166,7 @@ impl Model {
 
     /// Number of free degrees of freedom.
     pub fn free_dofs(&self) -> usize {
-        self.free.len()
+        self.free.count
     }
 
     /// Along-track position of pantograph `p` at time `t_s`, m.
@@ -366,6 +366,32 @@ impl LagBound {
             })
             .collect();
         LagBound { coef }
+    }
+}
+
+/// The free degrees of freedom as maximal runs of consecutive indices, so that the stepping's
+/// loops run over contiguous slices (in 3-D nearly all of them form a few runs).
+#[derive(Debug, Clone, PartialEq)]
+struct FreeDofs {
+    runs: Vec<std::ops::Range<usize>>,
+    count: usize,
+}
+
+impl FreeDofs {
+    fn new(fixed: &[bool]) -> FreeDofs {
+        let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
+        for i in (0..fixed.len()).filter(|&i| !fixed[i]) {
+            match runs.last_mut() {
+                Some(r) if r.end == i => r.end = i + 1,
+                _ => runs.push(i..i + 1),
+            }
+        }
+        let count = runs.iter().map(ExactSizeIterator::len).sum();
+        FreeDofs { runs, count }
+    }
+
+    fn runs(&self) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+        self.runs.iter().cloned()
     }
 }
 
@@ -695,15 +721,20 @@ impl<'m> Run<'m> {
         let nm = m.newmark;
         let t = self.begin_step();
         let (prev, st) = (&self.previous, &mut self.state);
-        for &i in &m.free {
-            st.u[i] = nm.predict(prev.u[i], prev.v[i], prev.a[i]);
+        for r in m.free.runs() {
+            let (pu, pv, pa) = (&prev.u[r.clone()], &prev.v[r.clone()], &prev.a[r.clone()]);
+            for (k, u) in st.u[r].iter_mut().enumerate() {
+                *u = nm.predict(pu[k], pv[k], pa[k]);
+            }
         }
         for iteration in 1..=m.config.simulation.max_iterations {
             let (prev, st) = (&self.previous, &mut self.state);
-            for &i in &m.free {
-                let (a, v) = nm.kinematics(st.u[i], prev.u[i], prev.v[i], prev.a[i]);
-                st.a[i] = a;
-                st.v[i] = v;
+            for r in m.free.runs() {
+                let (pu, pv, pa) = (&prev.u[r.clone()], &prev.v[r.clone()], &prev.a[r.clone()]);
+                let (u, v) = (&st.u[r.clone()], &mut st.v[r.clone()]);
+                for (k, a) in st.a[r].iter_mut().enumerate() {
+                    (*a, v[k]) = nm.kinematics(u[k], pu[k], pv[k], pa[k]);
+                }
             }
             let pass = m.residual(
                 st,
@@ -719,8 +750,11 @@ impl<'m> Run<'m> {
                 return Ok(());
             }
             self.newton_correction();
-            for &i in &m.free {
-                self.state.u[i] -= self.residual[i];
+            for r in m.free.runs() {
+                let d = &self.residual[r.clone()];
+                for (k, u) in self.state.u[r].iter_mut().enumerate() {
+                    *u -= d[k];
+                }
             }
         }
         Err(not_converged(t, m))
@@ -736,12 +770,13 @@ impl<'m> Run<'m> {
         let nm = m.newmark;
         let t = self.begin_step();
         let (prev, st) = (&self.previous, &mut self.state);
-        for &i in &m.free {
-            let u = nm.predict(prev.u[i], prev.v[i], prev.a[i]);
-            let (a, v) = nm.kinematics(u, prev.u[i], prev.v[i], prev.a[i]);
-            st.u[i] = u;
-            st.a[i] = a;
-            st.v[i] = v;
+        for r in m.free.runs() {
+            let (pu, pv, pa) = (&prev.u[r.clone()], &prev.v[r.clone()], &prev.a[r.clone()]);
+            let (u, v) = (&mut st.u[r.clone()], &mut st.v[r.clone()]);
+            for (k, a) in st.a[r].iter_mut().enumerate() {
+                u[k] = nm.predict(pu[k], pv[k], pa[k]);
+                (*a, v[k]) = nm.kinematics(u[k], pu[k], pv[k], pa[k]);
+            }
         }
         let pass = m.residual(
             st,
@@ -765,11 +800,14 @@ impl<'m> Run<'m> {
             self.newton_correction();
             self.remainder.record_update(&self.residual);
             let st = &mut self.state;
-            for &i in &m.free {
-                let d = self.residual[i];
-                st.u[i] -= d;
-                st.a[i] -= ca * d;
-                st.v[i] -= cv * d;
+            for r in m.free.runs() {
+                let d = &self.residual[r.clone()];
+                let (u, v) = (&mut st.u[r.clone()], &mut st.v[r.clone()]);
+                for (k, a) in st.a[r].iter_mut().enumerate() {
+                    u[k] -= d[k];
+                    *a -= ca * d[k];
+                    v[k] -= cv * d[k];
+                }
             }
             self.residual.fill(0.0);
             slack = self.remainder.update(lin, s, &st.u, &mut self.residual);
@@ -795,10 +833,9 @@ impl<'m> Run<'m> {
 
     /// Largest |residual| at a free degree of freedom, N.
     fn largest_free_residual(&self) -> f64 {
-        self.model
-            .free
-            .iter()
-            .fold(0.0f64, |w, &i| w.max(self.residual[i].abs()))
+        self.model.free.runs().fold(0.0f64, |w, r| {
+            self.residual[r].iter().fold(w, |w, x| w.max(x.abs()))
+        })
     }
 
     /// `true` when `worst_n` is within the tolerance; an error when it is not finite.
