@@ -45,6 +45,48 @@ enum Column {
     Dropper(usize),
 }
 
+/// A cached column K⁻¹b and the indices of its entries above [`Cached::NEGLIGIBLE`] times its
+/// largest: K_eff is dominated by the mass term M/(β·Δt²), so K⁻¹ of a wire DOF decays within
+/// a few elements and the update touches only those entries.
+#[derive(Debug)]
+struct Cached {
+    key: Column,
+    column: Vec<f64>,
+    support: Vec<u32>,
+}
+
+impl Cached {
+    /// Relative size below which an entry is left out of the update (far below rounding of
+    /// the entries that are kept).
+    const NEGLIGIBLE: f64 = 1e-18;
+
+    /// Zero the negligible entries of `column` and record the others' indices.
+    fn new(key: Column, mut column: Vec<f64>, mut support: Vec<u32>) -> Cached {
+        let largest = column.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        support.clear();
+        for (i, x) in column.iter_mut().enumerate() {
+            if x.abs() > Self::NEGLIGIBLE * largest {
+                support.push(i as u32);
+            } else {
+                *x = 0.0;
+            }
+        }
+        Cached {
+            key,
+            column,
+            support,
+        }
+    }
+
+    /// y −= w·column.
+    fn subtract_from(&self, y: &mut [f64], w: f64) {
+        for &i in &self.support {
+            let i = i as usize;
+            y[i] -= w * self.column[i];
+        }
+    }
+}
+
 /// One rank-one term s·g·gᵀ of the update: g as (dof, coefficient) pairs and K⁻¹g as a
 /// combination of cached columns (key, coefficient, position in the cache).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -77,7 +119,7 @@ impl Default for Term {
 /// of K_eff is never touched.
 #[derive(Debug, Default)]
 pub struct ContactNewton {
-    cache: Vec<(Column, Vec<f64>)>,
+    cache: Vec<Cached>,
     capacity: usize,
     /// Scratch of [`Self::correct`] (no allocation once warm): the terms, the capacitance
     /// matrix and its right-hand side.
@@ -104,24 +146,25 @@ impl ContactNewton {
         solve: &mut dyn FnMut(&mut [f64]),
         n: usize,
     ) {
-        if let Some(k) = self.cache.iter().position(|(c, _)| *c == key) {
+        if let Some(k) = self.cache.iter().position(|c| c.key == key) {
             let hit = self.cache.remove(k);
             self.cache.push(hit);
             return;
         }
-        let mut e = if self.cache.len() >= self.capacity {
-            let mut old = self.cache.remove(0).1;
-            old.fill(0.0);
-            old
+        let (mut e, support) = if self.cache.len() >= self.capacity {
+            let old = self.cache.remove(0);
+            let mut e = old.column;
+            e.fill(0.0);
+            (e, old.support)
         } else {
-            vec![0.0; n]
+            (vec![0.0; n], Vec::new())
         };
         match key {
             Column::Dof(d) => e[d] = 1.0,
             Column::Dropper(_) => g.iter().for_each(|&(d, c)| e[d] += c),
         }
         solve(&mut e);
-        self.cache.push((key, e));
+        self.cache.push(Cached::new(key, e, support));
     }
 
     /// Turn `y = K⁻¹r` (in place) into (K + k_s·G Gᵀ − Σ k_d·g_d g_dᵀ)⁻¹ r for the active
@@ -177,7 +220,7 @@ impl ContactNewton {
                 z.2 = self
                     .cache
                     .iter()
-                    .position(|(c, _)| *c == z.0)
+                    .position(|c| c.key == z.0)
                     .expect("cached above");
             }
         }
@@ -188,7 +231,7 @@ impl ContactNewton {
         let z = |t: &Term, d: usize| {
             t.z[..t.z_len]
                 .iter()
-                .map(|&(_, coef, ci)| coef * cache[ci].1[d])
+                .map(|&(_, coef, ci)| coef * cache[ci].column[d])
                 .sum::<f64>()
         };
         self.s.clear();
@@ -204,17 +247,8 @@ impl ContactNewton {
         }
         solve_dense(&mut self.s, &mut self.rhs, m);
         for (t, &f) in terms.iter().zip(&self.rhs) {
-            if t.z_len == 3 {
-                let [(c0, w0), (c1, w1), (c2, w2)] = t.z.map(|(_, coef, ci)| (ci, f * coef));
-                let (z0, z1, z2) = (&cache[c0].1, &cache[c1].1, &cache[c2].1);
-                for (((yi, a), b), c) in y.iter_mut().zip(z0).zip(z1).zip(z2) {
-                    *yi -= w0 * a + w1 * b + w2 * c;
-                }
-            } else {
-                let (_, coef, ci) = t.z[0];
-                for (yi, zi) in y.iter_mut().zip(&cache[ci].1) {
-                    *yi -= f * coef * zi;
-                }
+            for &(_, coef, ci) in &t.z[..t.z_len] {
+                cache[ci].subtract_from(y, f * coef);
             }
         }
         self.terms = terms;
