@@ -3,8 +3,9 @@
 For each target (EN 50318:2002 at 300 km/h and EN 50318:2018 at 320 km/h in the default 3-D model,
 and the 2002 case with ``vertical_plane = true``) it prints the simulated seconds per wall second,
 the ratio to the target, DOFs, steps and residual checks per step, and the runs per core-hour of
-the 2018 case; the options (``linearised_cables = true``; the default is the geometrically exact
-element) run beside the default in the same process. One thread (RAYON_NUM_THREADS=1); ``--repeat`` runs every case
+the 2018 case; the options (``stepping = "converged"``, the reference and the default before
+issue 9; ``linearised_cables = true``; the default is the geometrically exact element in one-pass
+stepping) run beside the default in the same process. One thread (RAYON_NUM_THREADS=1); ``--repeat`` runs every case
 several times and prints the range (the development machine is shared: the best figure is the
 quietest, the range shows the noise).
 
@@ -23,6 +24,7 @@ import pcspark  # noqa: E402
 
 LINEAR = {"simulation": {"linearised_cables": True}}
 PLANE = {"simulation": {"vertical_plane": True}}
+CONVERGED = {"simulation": {"stepping": "converged"}}
 
 #: (label, example, speed km/h, overrides, target in simulated s per wall s). The default rows
 #: (geometrically exact cables) are the baseline the options are compared with in this process.
@@ -30,6 +32,8 @@ CASES = [
     ("2002 @ 300, 3-D default (exact)", "en50318_2002", 300.0, None, 1.0),
     ("2018 @ 320, 3-D default (exact)", "en50318_2018", 320.0, None, 0.8),
     ("2002 @ 300, vertical_plane", "en50318_2002", 300.0, PLANE, 5.0),
+    ("2002 @ 300, 3-D converged stepping", "en50318_2002", 300.0, CONVERGED, 1.0),
+    ("2018 @ 320, 3-D converged stepping", "en50318_2018", 320.0, CONVERGED, 0.8),
     ("2002 @ 300, 3-D linearised cables", "en50318_2002", 300.0, LINEAR, 1.0),
     ("2018 @ 320, 3-D linearised cables", "en50318_2018", 320.0, LINEAR, 0.8),
 ]
@@ -55,7 +59,7 @@ def main() -> None:
     print(f"one core, {args.repeat} run(s) per case; ratio = simulated s / wall s (wall includes building the model);")
     print("CPU: the same with the process's CPU time (on a shared machine, closer to a quiet core's wall time)")
     print(f"{'case':36s} {'DOFs':>6s} {'steps':>6s} {'it/step':>7s} {'wall (s)':>12s} {'× real time':>12s} {'× target':>11s} {'CPU (s)':>12s} {'CPU × real':>11s} {'CPU × tgt':>10s}")
-    best_2018 = {}
+    best_2018, best = {}, {}
     for label, name, v, overrides, target in CASES:
         walls, cpus = [], []
         for _ in range(args.repeat):
@@ -71,8 +75,12 @@ def main() -> None:
             f"{label:36s} {info['dofs']:6d} {steps:6d} {its:7.2f} {span(walls):>12s} {span(ratio):>12s} {tgt:>11s} "
             f"{span(cpus):>12s} {span(cpu_ratio):>11s} {cpu_tgt:>10s}"
         )
+        best[label] = min(walls)
         if name == "en50318_2018":
             best_2018[label] = (min(walls), min(cpus))
+    for year in ("2002 @ 300", "2018 @ 320"):
+        default, converged = best[f"{year}, 3-D default (exact)"], best[f"{year}, 3-D converged stepping"]
+        print(f"{year}: default (one-pass) is {converged / default:.2f}× faster than the converged stepping")
     for label, (wall, cpu) in best_2018.items():
         print(f"runs per core-hour of the 2018 case ({label}): {3600.0 / wall:.0f} (wall), {3600.0 / cpu:.0f} (CPU)")
 

@@ -119,6 +119,7 @@ fn output_dict<'py>(
     d.set_item("support_uplift_m", vecs(out.support_uplift_m))?;
     d.set_item("slack_droppers", out.slack_droppers.into_pyarray(py))?;
     d.set_item("iterations", out.iterations.into_pyarray(py))?;
+    d.set_item("converged_steps", out.converged_steps)?;
     if let Some(aero) = &model.aero {
         let w = PyDict::new(py);
         w.set_item("speed_at_wires_m_s", aero.speed_m_s)?;
