@@ -89,8 +89,8 @@ def main() -> None:
     with ProcessPoolExecutor(args.jobs) as pool:
         results = list(pool.map(run_case, [j for _, j in jobs]))
     print(f"overrides: {overrides or 'none'}; reference: docs/results/en50318_<edition>.json\n")
-    print("| case | ΔF_m | Δσ | Δσ 0–5 Hz | Δσ 5–20 Hz | ΔF_m+3σ | ΔF_m−3σ | Δmax | Δmin | Δuplift | wall s (ref → new) | checks/step | verdict |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| case | ΔF_m | Δσ | Δσ 0–5 Hz | Δσ 5–20 Hz | ΔF_m+3σ | ΔF_m−3σ | Δmax | Δmin | Δuplift | checks/step | verdict |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     all_ok, stored = True, []
     refs = {ed: json.loads((ROOT / "docs" / "results" / f"en50318_{ed}.json").read_text())["runs"] for ed in editions}
     index = {ed: 0 for ed in editions}
@@ -103,8 +103,7 @@ def main() -> None:
             cells, ok = differences(ref, run)
             all_ok &= ok
             label = f"{ed} @ {run['speed_kmh']:g}, " + ("single" if run["pantographs"] == 1 else f"two, {run['pantograph']}")
-            wall = f"{ref['wall_s']:.0f} → {run['wall_s']:.1f}"
-            print(f"| {label} | " + " | ".join(cells) + f" | {wall} | {run['iterations_per_step']:.2f} | {'within' if ok else 'OUTSIDE'} |")
+            print(f"| {label} | " + " | ".join(cells) + f" | {run['iterations_per_step']:.2f} | {'within' if ok else 'OUTSIDE'} |")
             stored.append(run)
     print(f"\nall within the issue 9 tolerances: {all_ok}")
     if args.json:
