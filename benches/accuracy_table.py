@@ -1,4 +1,4 @@
-"""Accuracy of a faster dynamics path against the reference outputs in ``docs/results/`` (issue 9).
+"""Accuracy of a faster dynamics path against stored reference outputs (issue 9).
 
 Runs every EN 50318 validation case (2002: 250 and 300 km/h; 2018: 275 and 320 km/h with one and
 two pantographs, as ``pcspark validate en50318``) with the given overrides of the shipped files
@@ -7,7 +7,10 @@ for ``docs/dynamics.md``) with the issue's acceptance: F_m, σ, σ 0–5 / 5–2
 F_m ± 3σ within 0.5 % of F_m, actual max/min within 1 N, support uplift within 0.5 mm.
 
     python benches/accuracy_table.py --set simulation.stepping=one-pass [--edition 2002] [--jobs 2]
-    python benches/accuracy_table.py --reference converged.json ...   # another stored reference
+    python benches/accuracy_table.py --reference docs/results ...   # the current default's outputs
+
+The default reference, ``docs/results/converged/``, holds the outputs of the converged stepping
+(``stepping = "converged"``, the default before issue 9) of the geometrically exact elements.
 """
 
 from __future__ import annotations
@@ -82,17 +85,19 @@ def main() -> None:
     ap.add_argument("--edition", choices=["2002", "2018", "all"], default="all")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--json", type=Path, help="also write the new runs here")
+    ap.add_argument("--reference", type=Path, default=ROOT / "docs" / "results" / "converged",
+                    help="directory of en50318_<edition>.json reference outputs")
     args = ap.parse_args()
     overrides = parse_set(args.set)
     editions = ["2002", "2018"] if args.edition == "all" else [args.edition]
     jobs = [(ed, (name, v, o, overrides)) for ed in editions for name, v, o in _cases(ed)]
     with ProcessPoolExecutor(args.jobs) as pool:
         results = list(pool.map(run_case, [j for _, j in jobs]))
-    print(f"overrides: {overrides or 'none'}; reference: docs/results/en50318_<edition>.json\n")
+    print(f"overrides: {overrides or 'none'}; reference: {args.reference}/en50318_<edition>.json\n")
     print("| case | ΔF_m | Δσ | Δσ 0–5 Hz | Δσ 5–20 Hz | ΔF_m+3σ | ΔF_m−3σ | Δmax | Δmin | Δuplift | checks/step | verdict |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     all_ok, stored = True, []
-    refs = {ed: json.loads((ROOT / "docs" / "results" / f"en50318_{ed}.json").read_text())["runs"] for ed in editions}
+    refs = {ed: json.loads((args.reference / f"en50318_{ed}.json").read_text())["runs"] for ed in editions}
     index = {ed: 0 for ed in editions}
     for (ed, _), runs in zip(jobs, results):
         for run in runs:
