@@ -504,10 +504,10 @@ fn linearised_cables_reproduce_the_exact_statistics() {
 #[test]
 fn one_pass_stepping_reproduces_the_converged_statistics() {
     // The one-pass stepping evaluates the exact cable forces once per step and carries their
-    // change over the update (≈ 2–35 N along track, < 0.1 N vertically, measured on the 2002
-    // case) into the next step. The equilibrium defect it leaves is of the order of the
-    // converged stepping's own residual vertically, so the statistics must agree far inside
-    // the tolerances: 0.05 N on the actual max/min here (observed 2002/2018 full
+    // change over the update into the next step; the equilibrium defect it leaves (tens of N
+    // along track, ≈ 1 N across: `one_pass_defect_of_the_exact_cables_stays_small`) is
+    // nanometres to a fraction of a micrometre, so the statistics must agree far inside the
+    // issue's tolerances: 0.05 N on the actual max/min here (observed 2002/2018 full
     // length: 0.02 / 0.004 N).
     let a = exact_5_span_reference();
     let mut c = short_2018(5, 0.25, 5e-4);

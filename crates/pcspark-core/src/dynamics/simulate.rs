@@ -966,4 +966,56 @@ mod tests {
         }
         assert!(solves >= 300 && slack > 0, "{solves} solves, {slack} slack");
     }
+
+    /// The one-pass stepping of the exact cables leaves the change of the cable forces over a
+    /// step's update, (K_t − K₀)·Δ, to the next step: a fresh evaluation of the whole residual at
+    /// every accepted state shows that defect. It must stay small (across the wires ~1 N, about
+    /// 0.3 µm against the inertial stiffness M/(β·Δt²); along track tens of N, i.e. nm of stretch)
+    /// and must not grow over the run (5-span 2018 model, 320 km/h, the validation's numerics,
+    /// 0.6 s; observed: ≤ 1.2 N across, ≤ 36 N along track, 123 of 1 200 steps iterated).
+    #[test]
+    fn one_pass_defect_of_the_exact_cables_stays_small() {
+        let text = include_str!("../../../../python/pcspark/data/en50318_2018.toml");
+        let mut c = Config::from_toml(text).unwrap();
+        c.catenary.spans = 5;
+        c.simulation.evaluation_first_span = 2;
+        c.simulation.evaluation_spans = 1;
+        c.simulation.stepping = Stepping::OnePass;
+        let model = Model::new(&c, 320.0 / 3.6).unwrap();
+        let mut run = Run::new(&model).unwrap();
+        let mut r = vec![0.0; model.dofs()];
+        let (mut forces, mut active) = (vec![0.0; 1], Vec::new());
+        let mut remainder = run.remainder.clone();
+        let n_cat = model.catenary.structure.dofs();
+        let mut worst = vec![[0.0f64; 2]; 3];
+        for k in 0..1200 {
+            run.step().unwrap();
+            let t = run.time_s();
+            model.residual(
+                &run.state,
+                t,
+                &mut forces,
+                &mut r,
+                &mut active,
+                &mut remainder,
+            );
+            let w = &mut worst[k / 400];
+            for (i, x) in r[..n_cat].iter().enumerate() {
+                let axis = usize::from(i % 3 != 0);
+                w[axis] = w[axis].max(x.abs());
+            }
+        }
+        let iterated = run.output.converged_steps;
+        assert!(iterated < 300, "{iterated} of 1200 steps iterated");
+        for (third, [along, across]) in worst.iter().enumerate() {
+            assert!(
+                *across <= 3.0 && *along <= 100.0,
+                "{third}: defect {along} N along, {across} N across"
+            );
+        }
+        assert!(
+            worst[2][0] <= 2.0 * worst[0][0].max(worst[1][0]),
+            "growing defect {worst:?}"
+        );
+    }
 }
