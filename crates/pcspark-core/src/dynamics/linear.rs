@@ -159,19 +159,21 @@ impl Remainder {
         }
     }
 
-    /// The Woodbury terms of the droppers slack now.
-    pub fn prepare(&mut self, lin: &Linearised, s: &Structure) {
+    /// The Woodbury terms of the droppers slack now (g without the `fixed` degrees of freedom,
+    /// which K_eff decouples: the update never moves them).
+    pub fn prepare(&mut self, lin: &Linearised, s: &Structure, fixed: &[bool]) {
         self.terms.clear();
         for (k, d) in lin.droppers.iter().enumerate() {
             if self.slack[k] {
                 let [a, b] = s.bars[d.bar].nodes;
                 let n = d.direction;
                 let g = std::array::from_fn(|i| {
-                    if i < 3 {
+                    let (dof, c) = if i < 3 {
                         (3 * b + i, n[i])
                     } else {
                         (3 * a + i - 3, -n[i - 3])
-                    }
+                    };
+                    (dof, if fixed[dof] { 0.0 } else { c })
                 });
                 self.terms.push(SlackDropper {
                     dropper: k,

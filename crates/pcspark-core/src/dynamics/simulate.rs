@@ -207,10 +207,14 @@ impl Model {
             let force = penalty_force_n(ks, penetration);
             forces[p] = force;
             if force > 0.0 {
+                let wire_dofs = nodes.map(|n| 3 * n + 2);
                 active.push(ActiveContact {
                     head_dof: panto.head_dof(),
-                    wire_dofs: nodes.map(|n| 3 * n + 2),
-                    weights: w,
+                    wire_dofs,
+                    // A fixed wire DOF takes no part in the Newton update.
+                    weights: std::array::from_fn(
+                        |k| if self.fixed[wire_dofs[k]] { 0.0 } else { w[k] },
+                    ),
                 });
             }
             if let Some((r, sign)) = out.as_mut() {
@@ -720,6 +724,9 @@ impl<'m> Run<'m> {
         let m = self.model;
         let nm = m.newmark;
         let t = self.begin_step();
+        // The converged stepping's Newton matrix: K_eff and the active contacts (the droppers'
+        // Woodbury terms belong to the one-pass remainder).
+        self.remainder.terms.clear();
         let (prev, st) = (&self.previous, &mut self.state);
         for r in m.free.runs() {
             let (pu, pv, pa) = (&prev.u[r.clone()], &prev.v[r.clone()], &prev.a[r.clone()]);
@@ -796,7 +803,7 @@ impl<'m> Run<'m> {
                 self.accept(slack, iteration);
                 return Ok(());
             }
-            self.remainder.prepare(lin, s);
+            self.remainder.prepare(lin, s, &m.fixed);
             self.newton_correction();
             self.remainder.record_update(&self.residual);
             let st = &mut self.state;
