@@ -158,6 +158,11 @@ impl Model {
         self.free.len()
     }
 
+    /// The effective stiffness K_eff that every step solves with (the solve bench uses it).
+    pub fn k_eff(&self) -> &SymMatrix {
+        &self.k_eff
+    }
+
     /// Along-track position of pantograph `p` at time `t_s`, m.
     pub fn pantograph_x_m(&self, p: usize, t_s: f64) -> f64 {
         self.config.travel_m().0 - self.pantographs[p].offset_m + self.speed_m_s * t_s

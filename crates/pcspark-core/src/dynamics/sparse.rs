@@ -1,13 +1,23 @@
-//! Sparse symmetric matrices and their Cholesky factorisation (faer), sequential so that results
-//! are bit-identical whatever the thread count. The symbolic factorisation (ordering, elimination
-//! tree, supernodes) is computed once per pattern; the numeric one only when the values change.
+//! Sparse symmetric matrices and their Cholesky factorisation, sequential so that results are
+//! bit-identical whatever the thread count.
+//!
+//! The factor is built for the two triangular passes of every time step (K_eff is factorised
+//! once per run and solved with about twice per step):
+//! - **Decoupled DOFs** (a column holding only its diagonal: the fixed DOFs, 2/3 of all DOFs in
+//!   the vertical-plane model) are solved by one multiplication each and left out of the factor.
+//! - **Ordering**: reverse Cuthill–McKee on the graph of the coupled rest (no geometry). The
+//!   catenary is quasi-1-D (two wires, droppers every few metres), so RCM gives a narrow profile.
+//! - **Layout**: the factor L is kept in *envelope* (skyline) form: row k stores
+//!   L[k, first(k)..k] contiguously, no row index at all. Cholesky fills nothing outside the
+//!   envelope of A, so L is computed in place there (a bordered, row-by-row LLᵀ). Both passes
+//!   stream the rows contiguously: the forward pass as dot products, the backward one as axpys
+//!   over the same rows in reverse; the permutation is folded into the first and last pass and
+//!   nothing is allocated per call.
+//!
+//! Sizes and times measured on the EN 50318 K_eff: see [`Cholesky`].
 
 use crate::error::{Error, Result};
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::sparse::linalg::SupernodalThreshold;
-use faer::sparse::linalg::cholesky::{self, SymbolicCholesky};
-use faer::sparse::{SparseColMat, Triplet};
-use faer::{Conj, MatMut, Par, Side};
+use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
 
 /// A square sparse matrix in compressed-column form with duplicates summed.
 #[derive(Debug, Clone)]
@@ -42,85 +52,612 @@ impl SymMatrix {
             }
         }
     }
+
+    /// Number of rows (= columns).
+    pub fn n(&self) -> usize {
+        self.mat.nrows()
+    }
+
+    /// The faer view of the matrix (for the solve bench's baseline and for tests).
+    pub fn as_faer(&self) -> SparseColMatRef<'_, usize, f64> {
+        self.mat.as_ref()
+    }
+
+    /// The stored entries (row, col, value) of the lower triangle, diagonal included.
+    fn lower(&self) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
+        let m = self.mat.as_ref();
+        let col_ptr = m.symbolic().col_ptr();
+        let row_idx = m.symbolic().row_idx();
+        let val = m.val();
+        (0..m.ncols()).flat_map(move |j| {
+            (col_ptr[j]..col_ptr[j + 1])
+                .filter(move |&k| row_idx[k] >= j)
+                .map(move |k| (row_idx[k], j, val[k]))
+        })
+    }
 }
 
-/// An LLᵀ factorisation with its reusable symbolic part.
+/// Largest envelope accepted, in stored entries (8 bytes each): far above a catenary's (≈ 10⁵
+/// to 10⁶), it stops a matrix without a narrow profile from exhausting memory.
+const MAX_ENVELOPE: usize = 200_000_000;
+
+/// An LLᵀ factorisation of the lower triangle of an SPD matrix, in envelope form
+/// (L = L̃·D with L̃ unit lower triangular).
+///
+/// Measured (bench `solve`, which prints these): EN 50318:2002 3-D K_eff, 14 620 coupled DOFs:
+/// nnz(L) 164 724 with faer's AMD (simplicial CSC, `usize` row indices: 16 bytes an entry),
+/// 160 167 with faer in this RCM order, and the RCM envelope holds 147 020 entries below the
+/// diagonal (8 bytes each, no index), i.e. no more than AMD's pattern. 2018 3-D (26 361 coupled):
+/// 297 429 (AMD), 289 725 (RCM), envelope 265 206. 2002 vertical plane (4 880 coupled): 33 913
+/// (AMD on all 14 648 DOFs), envelope 19 738.
+#[derive(Clone)]
 pub struct Cholesky {
-    symbolic: SymbolicCholesky<usize>,
+    n: usize,
+    /// Decoupled DOFs (only their diagonal is stored) and the inverse of that diagonal.
+    decoupled: Vec<u32>,
+    decoupled_inv: Vec<f64>,
+    /// Position in the elimination order of each DOF (`u32::MAX` for decoupled ones).
+    position: Vec<u32>,
+    /// The coupled DOFs in elimination order.
+    order: Vec<u32>,
+    /// First column of each row's envelope, in elimination numbering.
+    first: Vec<u32>,
+    /// Row k of L̃ (below its unit diagonal) is `values[start[k]..start[k + 1]]`.
+    start: Vec<usize>,
     values: Vec<f64>,
-    buffer: MemBuffer,
+    /// Diagonal D of L = L̃·D (`values` holds the unit lower triangle L̃) and 1/D².
+    diag: Vec<f64>,
+    inv_pivot: Vec<f64>,
+    /// The intermediate vector of the two passes.
+    work: Vec<f64>,
 }
 
 impl Cholesky {
-    /// Symbolic and numeric factorisation of the lower triangle of `a`.
+    /// Ordering, envelope and numeric factorisation of the lower triangle of `a`.
     pub fn new(a: &SymMatrix) -> Result<Cholesky> {
-        // Simplicial: the catenary's factor is a narrow band (two wires, droppers), its supernodes
-        // are tiny and the simplicial triangular solves are faster.
-        let params = cholesky::CholeskySymbolicParams {
-            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
-            ..Default::default()
-        };
-        let symbolic = cholesky::factorize_symbolic_cholesky(
-            a.mat.symbolic(),
-            Side::Lower,
-            Default::default(),
-            params,
-        )
-        .map_err(|e| not_spd(format!("symbolic factorisation failed: {e:?}")))?;
-        let scratch = symbolic
-            .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
-            .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
-        let values = vec![0.0; symbolic.len_val()];
+        let n = a.n();
+        let adjacency = Adjacency::of(a);
+        let order = reverse_cuthill_mckee(&adjacency);
+        let mut position = vec![u32::MAX; n];
+        for (k, &i) in order.iter().enumerate() {
+            position[i as usize] = k as u32;
+        }
+        let first = envelope_first(&adjacency, &order, &position);
+        let mut start = Vec::with_capacity(order.len() + 1);
+        start.push(0usize);
+        for (k, &f) in first.iter().enumerate() {
+            let len = start[k] + k - f as usize;
+            if len > MAX_ENVELOPE {
+                return Err(Error::Config {
+                    path: "assembly".into(),
+                    message: format!(
+                        "the Cholesky envelope of this {n}×{n} matrix exceeds {MAX_ENVELOPE} \
+                         entries (the matrix has no narrow profile)"
+                    ),
+                });
+            }
+            start.push(len);
+        }
+        let decoupled: Vec<u32> = (0..n as u32)
+            .filter(|&i| position[i as usize] == u32::MAX)
+            .collect();
+        let m = order.len();
         let mut chol = Cholesky {
-            symbolic,
-            values,
-            buffer: MemBuffer::new(scratch),
+            n,
+            decoupled_inv: vec![0.0; decoupled.len()],
+            decoupled,
+            position,
+            order,
+            first,
+            values: vec![0.0; start[m]],
+            start,
+            diag: vec![0.0; m],
+            inv_pivot: vec![0.0; m],
+            work: vec![0.0; m],
         };
         chol.refactor(a)?;
         Ok(chol)
     }
 
-    /// Numeric refactorisation of a matrix with the same pattern (the symbolic part is reused).
+    /// Numeric refactorisation of a matrix with the same pattern (ordering and envelope reused;
+    /// a matrix whose pattern does not fit them is factorised anew).
     pub fn refactor(&mut self, a: &SymMatrix) -> Result<()> {
-        self.symbolic
-            .factorize_numeric_llt(
-                &mut self.values,
-                a.mat.as_ref(),
-                Side::Lower,
-                Default::default(),
-                Par::Seq,
-                MemStack::new(&mut self.buffer),
-                Default::default(),
-            )
-            .map_err(|e| not_spd(format!("matrix is not positive definite: {e:?}")))?;
+        if !self.load(a) {
+            *self = Cholesky::new(a)?;
+            return Ok(());
+        }
+        self.factorise()?;
+        for (&i, inv) in self.decoupled.iter().zip(self.decoupled_inv.iter_mut()) {
+            let d = *inv;
+            if !(d > 0.0 && d.is_finite()) {
+                return Err(not_spd(i as usize, d));
+            }
+            *inv = 1.0 / d;
+        }
         Ok(())
     }
 
-    /// Solve A·x = b in place.
+    /// Scatter the lower triangle of `a` into the envelope (diagonals into `diag` and
+    /// `decoupled_inv`); `false` when `a` does not fit the ordering and envelope.
+    fn load(&mut self, a: &SymMatrix) -> bool {
+        if a.n() != self.n {
+            return false;
+        }
+        self.values.fill(0.0);
+        self.diag.fill(0.0);
+        self.decoupled_inv.fill(0.0);
+        for (r, c, v) in a.lower() {
+            let (pr, pc) = (self.position[r], self.position[c]);
+            if r == c {
+                match pr {
+                    u32::MAX => {
+                        let d = self.decoupled.binary_search(&(r as u32));
+                        self.decoupled_inv[d.unwrap_or_default()] = v;
+                    }
+                    p => self.diag[p as usize] = v,
+                }
+                continue;
+            }
+            if pr == u32::MAX || pc == u32::MAX {
+                return false;
+            }
+            let (hi, lo) = (pr.max(pc) as usize, pr.min(pc));
+            if lo < self.first[hi] {
+                return false;
+            }
+            self.values[self.start[hi] + (lo - self.first[hi]) as usize] = v;
+        }
+        true
+    }
+
+    /// Bordered LLᵀ in the envelope, row by row: L[i,j] = (A[i,j] − L[i,·]·L[j,·]) / L[j,j],
+    /// L[i,i] = √(A[i,i] − L[i,·]·L[i,·]).
+    fn factorise(&mut self) -> Result<()> {
+        for i in 0..self.order.len() {
+            let fi = self.first[i] as usize;
+            let (done, rest) = self.values.split_at_mut(self.start[i]);
+            let row_i = &mut rest[..i - fi];
+            for j in fi..i {
+                let fj = self.first[j] as usize;
+                let lo = fi.max(fj);
+                let row_j = &done[self.start[j]..self.start[j + 1]];
+                let s = row_i[j - fi] - dot(&row_i[lo - fi..j - fi], &row_j[lo - fj..]);
+                row_i[j - fi] = s / self.diag[j];
+            }
+            let d = self.diag[i] - dot(row_i, row_i);
+            if !(d > 0.0 && d.is_finite()) {
+                return Err(not_spd(self.order[i] as usize, d));
+            }
+            self.diag[i] = d.sqrt();
+        }
+        self.split_diagonal();
+        Ok(())
+    }
+
+    /// L = L̃·D: divide each column by its diagonal, keep 1/D² (the pivots' inverses).
+    fn split_diagonal(&mut self) {
+        for k in 0..self.order.len() {
+            let f = self.first[k] as usize;
+            let row = &mut self.values[self.start[k]..self.start[k + 1]];
+            for (l, d) in row.iter_mut().zip(&self.diag[f..k]) {
+                *l /= d;
+            }
+        }
+        for (inv, d) in self.inv_pivot.iter_mut().zip(&self.diag) {
+            *inv = 1.0 / (d * d);
+        }
+    }
+
+    /// Solve A·x = b in place: L̃·w = b (forward), z = D⁻²·w, L̃ᵀ·x = z (backward).
+    ///
+    /// A banded solve is a chain: each unknown waits for the previous one. So the chain carries
+    /// one multiply-subtract per row (the unit diagonal of L̃ takes the division off it, the
+    /// last one or two terms of each row are kept in registers) and the rest of each row is a
+    /// vectorised dot product or axpy that runs beside the chain.
     pub fn solve_in_place(&mut self, b: &mut [f64]) {
-        let n = b.len();
-        let rhs = MatMut::from_column_major_slice_mut(b, n, 1);
-        cholesky::LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
-            Conj::No,
-            rhs,
-            Par::Seq,
-            MemStack::new(&mut self.buffer),
-        );
+        assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
+        for (&i, &inv) in self.decoupled.iter().zip(&self.decoupled_inv) {
+            b[i as usize] *= inv;
+        }
+        let m = self.order.len();
+        let y = &mut self.work;
+        let (mut w1, mut w2) = (0.0, 0.0); // w[k-1], w[k-2]
+        for k in 0..m {
+            let f = self.first[k] as usize;
+            let row = &self.values[self.start[k]..self.start[k + 1]];
+            let bk = b[self.order[k] as usize];
+            let wk = match row.len() {
+                0 => bk,
+                1 => bk - row[0] * w1,
+                len => {
+                    let far = bk - dot(&row[..len - 2], &y[f..k - 2]);
+                    far - row[len - 2] * w2 - row[len - 1] * w1
+                }
+            };
+            y[k] = wk;
+            (w2, w1) = (w1, wk);
+        }
+        for (yk, &inv) in y.iter_mut().zip(&self.inv_pivot) {
+            *yk *= inv;
+        }
+        let (mut x1, mut l1) = (0.0, 0.0); // x[k+1] and L̃[k+1, k]
+        for k in (0..m).rev() {
+            let f = self.first[k] as usize;
+            let row = &self.values[self.start[k]..self.start[k + 1]];
+            let xk = y[k] - l1 * x1;
+            b[self.order[k] as usize] = xk;
+            l1 = match row.len() {
+                0 => 0.0,
+                len => {
+                    axpy(-xk, &row[..len - 1], &mut y[f..k - 1]);
+                    row[len - 1]
+                }
+            };
+            x1 = xk;
+        }
+    }
+
+    /// Number of coupled DOFs (those in the factor).
+    pub fn coupled(&self) -> usize {
+        self.order.len()
+    }
+
+    /// The coupled DOFs in elimination order (the solve bench compares orderings with it).
+    pub fn elimination_order(&self) -> &[u32] {
+        &self.order
+    }
+
+    /// Stored entries of L below the diagonal (the envelope).
+    pub fn envelope_len(&self) -> usize {
+        self.values.len()
     }
 }
 
 impl std::fmt::Debug for Cholesky {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Cholesky")
-            .field("n", &self.symbolic.nrows())
-            .field("nnz_l", &self.values.len())
+            .field("n", &self.n)
+            .field("coupled", &self.order.len())
+            .field("envelope", &self.values.len())
             .finish()
     }
 }
 
-fn not_spd(reason: String) -> Error {
+fn not_spd(dof: usize, pivot: f64) -> Error {
     Error::Diverged {
         time_s: 0.0,
-        reason,
+        reason: format!(
+            "matrix is not positive definite: pivot {pivot:e} at degree of freedom {dof}"
+        ),
+    }
+}
+
+/// a·b, with four partial sums (a fixed order: deterministic, and vectorisable).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    let mut acc = [0.0f64; 4];
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    let mut s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
+}
+
+/// y += a·x.
+#[inline]
+fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += a * xi;
+    }
+}
+
+/// The off-diagonal graph of the lower triangle, symmetrised (compressed rows).
+struct Adjacency {
+    start: Vec<usize>,
+    neighbours: Vec<u32>,
+}
+
+impl Adjacency {
+    fn of(a: &SymMatrix) -> Adjacency {
+        let n = a.n();
+        let mut degree = vec![0usize; n + 1];
+        for (r, c, _) in a.lower().filter(|&(r, c, _)| r != c) {
+            degree[r + 1] += 1;
+            degree[c + 1] += 1;
+        }
+        for i in 0..n {
+            degree[i + 1] += degree[i];
+        }
+        let start = degree;
+        let mut fill = start.clone();
+        let mut neighbours = vec![0u32; start[n]];
+        for (r, c, _) in a.lower().filter(|&(r, c, _)| r != c) {
+            neighbours[fill[r]] = c as u32;
+            fill[r] += 1;
+            neighbours[fill[c]] = r as u32;
+            fill[c] += 1;
+        }
+        Adjacency { start, neighbours }
+    }
+
+    fn of_node(&self, i: usize) -> &[u32] {
+        &self.neighbours[self.start[i]..self.start[i + 1]]
+    }
+
+    fn degree(&self, i: usize) -> usize {
+        self.start[i + 1] - self.start[i]
+    }
+}
+
+/// Reverse Cuthill–McKee order of the nodes that have neighbours, component by component, each
+/// from a pseudo-peripheral node (George & Liu): breadth-first levels, neighbours by ascending
+/// degree, then reversed.
+fn reverse_cuthill_mckee(g: &Adjacency) -> Vec<u32> {
+    let n = g.start.len() - 1;
+    let mut seen = vec![false; n];
+    let mut order = Vec::new();
+    let mut scratch = Vec::new();
+    for s in 0..n {
+        if seen[s] || g.degree(s) == 0 {
+            continue;
+        }
+        let root = peripheral(g, s, &mut scratch);
+        let begin = order.len();
+        seen[root] = true;
+        order.push(root as u32);
+        let mut head = begin;
+        while head < order.len() {
+            let v = order[head] as usize;
+            head += 1;
+            let from = order.len();
+            for &w in g.of_node(v) {
+                if !seen[w as usize] {
+                    seen[w as usize] = true;
+                    order.push(w);
+                }
+            }
+            order[from..].sort_by_key(|&w| (g.degree(w as usize), w));
+        }
+        order[begin..].reverse();
+    }
+    order
+}
+
+/// A pseudo-peripheral node of the component of `s`: repeat a breadth-first search from a node
+/// of least degree in the last level while the eccentricity grows.
+fn peripheral(g: &Adjacency, s: usize, levels: &mut Vec<u32>) -> usize {
+    let mut root = s;
+    let mut ecc = bfs_last_level(g, root, levels);
+    loop {
+        let cand = levels
+            .iter()
+            .map(|&w| w as usize)
+            .min_by_key(|&w| (g.degree(w), w))
+            .unwrap_or(root);
+        let e = bfs_last_level(g, cand, levels);
+        if e <= ecc {
+            return root;
+        }
+        (root, ecc) = (cand, e);
+    }
+}
+
+/// Breadth-first search from `root`: its eccentricity, and the last level left in `last`.
+fn bfs_last_level(g: &Adjacency, root: usize, last: &mut Vec<u32>) -> usize {
+    let mut depth = vec![u32::MAX; g.start.len() - 1];
+    depth[root] = 0;
+    let mut queue = vec![root as u32];
+    let mut head = 0;
+    while head < queue.len() {
+        let v = queue[head] as usize;
+        head += 1;
+        for &w in g.of_node(v) {
+            if depth[w as usize] == u32::MAX {
+                depth[w as usize] = depth[v] + 1;
+                queue.push(w);
+            }
+        }
+    }
+    let ecc = depth[*queue.last().unwrap_or(&(root as u32)) as usize];
+    last.clear();
+    last.extend(queue.iter().copied().filter(|&w| depth[w as usize] == ecc));
+    ecc as usize
+}
+
+/// First column of each row's envelope, in elimination numbering: the smallest position among
+/// the row's neighbours before it (the row itself when none).
+fn envelope_first(g: &Adjacency, order: &[u32], position: &[u32]) -> Vec<u32> {
+    order
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| {
+            g.of_node(i as usize)
+                .iter()
+                .map(|&w| position[w as usize])
+                .fold(k as u32, u32::min)
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::{Config, Model};
+    use faer::prelude::Solve;
+    use faer::{Mat, Side};
+    use proptest::prelude::*;
+
+    /// ‖A·x − b‖ / ‖b‖.
+    fn relative_residual(a: &SymMatrix, x: &[f64], b: &[f64]) -> f64 {
+        let mut r: Vec<f64> = b.iter().map(|v| -v).collect();
+        a.mul_add(1.0, x, &mut r);
+        let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        norm(&r) / norm(b).max(f64::MIN_POSITIVE)
+    }
+
+    /// The solution by faer's dense LLᵀ (an independent reference).
+    fn dense_solve(a: &SymMatrix, b: &[f64]) -> Vec<f64> {
+        let n = a.n();
+        let dense = a.as_faer().to_dense();
+        let rhs = Mat::from_fn(n, 1, |i, _| b[i]);
+        let x = dense.llt(Side::Lower).expect("SPD").solve(&rhs);
+        (0..n).map(|i| x[(i, 0)]).collect()
+    }
+
+    /// x from the envelope solve, checked against the residual and the dense reference.
+    fn check_solve(a: &SymMatrix, b: &[f64]) {
+        let mut x = b.to_vec();
+        Cholesky::new(a).unwrap().solve_in_place(&mut x);
+        let residual = relative_residual(a, &x, b);
+        assert!(residual <= 1e-12, "residual {residual:e}");
+        let reference = dense_solve(a, b);
+        let scale = reference.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (u, v) in x.iter().zip(&reference) {
+            assert!((u - v).abs() <= 1e-10 * scale, "{u} vs dense {v}");
+        }
+    }
+
+    /// Symmetric triplets (both triangles) of a diagonally dominant matrix: a band of
+    /// half-width `band`, `couplings` (i, j, value) between arbitrary rows, `decoupled` rows
+    /// with only their diagonal.
+    fn spd(
+        n: usize,
+        band: usize,
+        couplings: &[(usize, usize, f64)],
+        decoupled: &[usize],
+    ) -> SymMatrix {
+        let is_free = |i: usize| !decoupled.contains(&i);
+        let mut t = Vec::new();
+        let mut off = vec![0.0; n];
+        let mut couple = |i: usize, j: usize, v: f64| {
+            if i != j && is_free(i) && is_free(j) {
+                t.push((i, j, v));
+                t.push((j, i, v));
+                off[i] += v.abs();
+                off[j] += v.abs();
+            }
+        };
+        for i in 0..n {
+            for j in i + 1..(i + band + 1).min(n) {
+                couple(i, j, ((i * 7 + j * 3) % 11) as f64 - 5.0);
+            }
+        }
+        for &(i, j, v) in couplings {
+            couple(i % n, j % n, v);
+        }
+        t.extend((0..n).map(|i| (i, i, off[i] + 1.0 + (i % 5) as f64)));
+        SymMatrix::from_triplets(n, &t).unwrap()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        fn random_spd_solves_agree_with_the_dense_reference(
+            n in 1usize..60,
+            band in 0usize..6,
+            couplings in prop::collection::vec((0usize..60, 0usize..60, -3.0f64..3.0), 0..12),
+            decoupled in prop::collection::vec(0usize..60, 0..15),
+            seed in 0u64..1000,
+        ) {
+            let a = spd(n, band, &couplings, &decoupled);
+            let b: Vec<f64> = (0..n).map(|i| ((i as u64 * 31 + seed) as f64).sin()).collect();
+            check_solve(&a, &b);
+        }
+    }
+
+    /// The real K_eff of a coarse 5-span catenary (3-D and vertical plane): the solve leaves a
+    /// residual at rounding level and agrees with the dense reference.
+    #[test]
+    fn catenary_k_eff_solves_to_rounding() {
+        let text = include_str!("../../../../python/pcspark/data/en50318_2002.toml");
+        for vertical_plane in [false, true] {
+            let mut c = Config::from_toml(text).unwrap();
+            c.catenary.spans = 5;
+            c.simulation.element_length_m = 1.0;
+            c.simulation.evaluation_first_span = 2;
+            c.simulation.evaluation_spans = 1;
+            c.simulation.vertical_plane = vertical_plane;
+            let model = Model::new(&c, 300.0 / 3.6).unwrap();
+            let a = model.k_eff();
+            let chol = Cholesky::new(a).unwrap();
+            assert!(
+                chol.coupled() < a.n(),
+                "fixed DOFs are left out of the factor"
+            );
+            let b: Vec<f64> = (0..a.n()).map(|i| (i as f64 * 0.37).cos() * 1e3).collect();
+            check_solve(a, &b);
+        }
+    }
+
+    #[test]
+    fn empty_and_diagonal_matrices() {
+        let empty = SymMatrix::from_triplets(0, &[]).unwrap();
+        Cholesky::new(&empty).unwrap().solve_in_place(&mut []);
+        let d = SymMatrix::from_triplets(3, &[(0, 0, 2.0), (1, 1, 4.0), (2, 2, 0.5)]).unwrap();
+        let mut chol = Cholesky::new(&d).unwrap();
+        assert_eq!(chol.coupled(), 0);
+        let mut x = [2.0, 2.0, 2.0];
+        chol.solve_in_place(&mut x);
+        assert_eq!(x, [1.0, 0.5, 4.0]);
+        let mut zero = [0.0; 3];
+        chol.solve_in_place(&mut zero);
+        assert_eq!(zero, [0.0; 3]);
+    }
+
+    #[test]
+    fn a_matrix_not_positive_definite_is_a_diverged_error() {
+        // Coupled: [[1, 2], [2, 1]] has eigenvalues 3 and −1.
+        let indefinite = [
+            (0, 0, 1.0),
+            (1, 1, 1.0),
+            (0, 1, 2.0),
+            (1, 0, 2.0),
+            (2, 2, 1.0),
+        ];
+        // Decoupled: a zero diagonal (also a missing one).
+        let singular = [(0, 0, 1.0), (2, 2, 0.0)];
+        for t in [&indefinite[..], &singular[..]] {
+            let a = SymMatrix::from_triplets(3, t).unwrap();
+            let e = Cholesky::new(&a).unwrap_err();
+            assert!(
+                matches!(&e, Error::Diverged { reason, .. } if reason.contains("positive definite")),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn refactor_reuses_the_pattern_and_rebuilds_for_a_new_one() {
+        let a = spd(30, 3, &[(0, 29, 1.0)], &[4, 17]);
+        let mut chol = Cholesky::new(&a).unwrap();
+        let b: Vec<f64> = (0..30).map(|i| i as f64 - 10.0).collect();
+        let scaled = SymMatrix::from_triplets(
+            30,
+            &a.lower()
+                .flat_map(|(r, c, v)| [(r, c, 2.0 * v), (c, r, 2.0 * v)])
+                .filter(|&(r, c, _)| r != c)
+                .chain(
+                    a.lower()
+                        .filter(|&(r, c, _)| r == c)
+                        .map(|(r, c, v)| (r, c, 2.0 * v)),
+                )
+                .collect::<Vec<_>>(),
+        )
+        .unwrap();
+        for m in [&scaled, &spd(30, 5, &[(3, 21, 2.0)], &[])] {
+            chol.refactor(m).unwrap();
+            let mut x = b.clone();
+            chol.solve_in_place(&mut x);
+            assert!(relative_residual(m, &x, &b) <= 1e-12);
+        }
     }
 }

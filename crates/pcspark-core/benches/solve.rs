@@ -1,0 +1,171 @@
+//! Criterion bench of the K_eff solve (issue 9): faer's simplicial LLᵀ with its AMD ordering
+//! (the solver pcspark used before, kept here as the baseline) against [`Cholesky`] (decoupled
+//! DOFs apart, RCM envelope), on the real K_eff of three EN 50318 models, in the same process.
+//! Prints nnz(L) per ordering and the solve-time ratio.
+#![allow(clippy::print_stdout)]
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::linalg::cholesky::{
+    self, CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering,
+};
+use faer::{Conj, MatMut, Par, Side, perm::PermRef};
+use pcspark_core::dynamics::sparse::{Cholesky, SymMatrix};
+use pcspark_core::dynamics::{Config, Model};
+use std::hint::black_box;
+use std::time::Instant;
+
+/// faer's simplicial LLᵀ, as pcspark's sparse module had it before issue 9.
+struct FaerLlt {
+    symbolic: SymbolicCholesky<usize>,
+    values: Vec<f64>,
+    buffer: MemBuffer,
+}
+
+impl FaerLlt {
+    fn new(a: &SymMatrix, ordering: SymmetricOrdering<'_, usize>) -> FaerLlt {
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SIMPLICIAL,
+            ..Default::default()
+        };
+        let m = a.as_faer();
+        let symbolic =
+            cholesky::factorize_symbolic_cholesky(m.symbolic(), Side::Lower, ordering, params)
+                .expect("symbolic factorisation");
+        let scratch = symbolic
+            .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
+            .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+        let mut values = vec![0.0; symbolic.len_val()];
+        let mut buffer = MemBuffer::new(scratch);
+        symbolic
+            .factorize_numeric_llt(
+                &mut values,
+                m,
+                Side::Lower,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut buffer),
+                Default::default(),
+            )
+            .expect("SPD");
+        FaerLlt {
+            symbolic,
+            values,
+            buffer,
+        }
+    }
+
+    fn solve_in_place(&mut self, b: &mut [f64]) {
+        let n = b.len();
+        cholesky::LltRef::new(&self.symbolic, &self.values).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(b, n, 1),
+            Par::Seq,
+            MemStack::new(&mut self.buffer),
+        );
+    }
+}
+
+/// nnz(L) (diagonal included) of faer's simplicial factor in the elimination order of `chol`
+/// (the decoupled DOFs last).
+fn nnz_l_in_order(a: &SymMatrix, chol: &Cholesky) -> usize {
+    let n = a.n();
+    let mut fwd: Vec<usize> = chol
+        .elimination_order()
+        .iter()
+        .map(|&i| i as usize)
+        .collect();
+    let mut in_order = vec![false; n];
+    fwd.iter().for_each(|&i| in_order[i] = true);
+    fwd.extend((0..n).filter(|&i| !in_order[i]));
+    let mut inv = vec![0; n];
+    fwd.iter().enumerate().for_each(|(k, &i)| inv[i] = k);
+    let perm = PermRef::new_checked(&fwd, &inv, n);
+    FaerLlt::new(a, SymmetricOrdering::Custom(perm))
+        .values
+        .len()
+}
+
+fn model(file: &str, speed_kmh: f64, vertical_plane: bool) -> Model {
+    let path = format!(
+        "{}/../../python/pcspark/data/{file}",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let mut text = std::fs::read_to_string(path).expect("data file");
+    if vertical_plane {
+        text = text.replace("[simulation]\n", "[simulation]\nvertical_plane = true\n");
+    }
+    let cfg = Config::from_toml(&text).expect("valid data file");
+    Model::new(&cfg, speed_kmh / 3.6).expect("model")
+}
+
+/// Least mean time of one solve, s, over ten batches of `reps` solves of `rhs` (copied each time).
+fn time_solve(rhs: &[f64], reps: usize, solve: &mut dyn FnMut(&mut [f64])) -> f64 {
+    let mut b = rhs.to_vec();
+    let mut best = f64::INFINITY;
+    for _ in 0..10 {
+        let t = Instant::now();
+        for _ in 0..reps {
+            b.copy_from_slice(rhs);
+            solve(black_box(&mut b));
+        }
+        best = best.min(t.elapsed().as_secs_f64() / reps as f64);
+    }
+    best
+}
+
+fn solve(c: &mut Criterion) {
+    let cases = [
+        ("2002 3-D", "en50318_2002.toml", 300.0, false),
+        ("2018 3-D", "en50318_2018.toml", 320.0, false),
+        ("2002 vertical plane", "en50318_2002.toml", 300.0, true),
+    ];
+    let mut g = c.benchmark_group("solve");
+    g.sample_size(20);
+    for (name, file, speed_kmh, vertical) in cases {
+        let m = model(file, speed_kmh, vertical);
+        let k = m.k_eff();
+        let n = k.n();
+        let mut faer = FaerLlt::new(k, SymmetricOrdering::Amd);
+        let t = Instant::now();
+        let mut chol = Cholesky::new(k).expect("SPD");
+        let factor_s = t.elapsed().as_secs_f64();
+        let rhs: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        println!(
+            "{name}: {n} DOFs, {} coupled; nnz(L) faer AMD {}, faer in RCM order {}, \
+             RCM envelope {} (+ {} diagonal); factorisation {:.1} ms",
+            chol.coupled(),
+            faer.values.len(),
+            nnz_l_in_order(k, &chol),
+            chol.envelope_len(),
+            chol.coupled(),
+            factor_s * 1e3
+        );
+        let old = time_solve(&rhs, 30, &mut |b| faer.solve_in_place(b));
+        let new = time_solve(&rhs, 30, &mut |b| chol.solve_in_place(b));
+        println!(
+            "{name}: solve faer {:.1} µs, envelope {:.1} µs, ratio {:.2}",
+            old * 1e6,
+            new * 1e6,
+            old / new
+        );
+        let mut b = rhs.clone();
+        g.bench_function(format!("{name}: faer simplicial AMD"), |bench| {
+            bench.iter(|| {
+                b.copy_from_slice(&rhs);
+                faer.solve_in_place(black_box(&mut b));
+            })
+        });
+        g.bench_function(format!("{name}: envelope RCM"), |bench| {
+            bench.iter(|| {
+                b.copy_from_slice(&rhs);
+                chol.solve_in_place(black_box(&mut b));
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, solve);
+criterion_main!(benches);
