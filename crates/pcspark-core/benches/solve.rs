@@ -100,11 +100,11 @@ fn model(file: &str, speed_kmh: f64, vertical_plane: bool) -> Model {
     Model::new(&cfg, speed_kmh / 3.6).expect("model")
 }
 
-/// Least mean time of one solve, s, over ten batches of `reps` solves of `rhs` (copied each time).
+/// Least mean time of one solve, s, over forty batches of `reps` solves of `rhs` (copied each time).
 fn time_solve(rhs: &[f64], reps: usize, solve: &mut dyn FnMut(&mut [f64])) -> f64 {
     let mut b = rhs.to_vec();
     let mut best = f64::INFINITY;
-    for _ in 0..10 {
+    for _ in 0..40 {
         let t = Instant::now();
         for _ in 0..reps {
             b.copy_from_slice(rhs);

@@ -259,13 +259,15 @@ impl Cholesky {
         for (&i, &inv) in self.decoupled.iter().zip(&self.decoupled_inv) {
             b[i as usize] *= inv;
         }
-        let m = self.order.len();
         let y = &mut self.work;
+        let values = &self.values[..];
         let (mut w1, mut w2) = (0.0, 0.0); // w[k-1], w[k-2]
-        for k in 0..m {
-            let f = self.first[k] as usize;
-            let row = &self.values[self.start[k]..self.start[k + 1]];
-            let bk = b[self.order[k] as usize];
+        let mut end = 0;
+        for (k, (&f, &i)) in self.first.iter().zip(&self.order).enumerate() {
+            let f = f as usize;
+            let row = &values[end..end + k - f];
+            end += k - f;
+            let bk = b[i as usize];
             let wk = match row.len() {
                 0 => bk,
                 1 => bk - row[0] * w1,
@@ -281,11 +283,12 @@ impl Cholesky {
             *yk *= inv;
         }
         let (mut x1, mut l1) = (0.0, 0.0); // x[k+1] and L̃[k+1, k]
-        for k in (0..m).rev() {
-            let f = self.first[k] as usize;
-            let row = &self.values[self.start[k]..self.start[k + 1]];
+        for (k, (&f, &i)) in self.first.iter().zip(&self.order).enumerate().rev() {
+            let f = f as usize;
+            let row = &values[end - (k - f)..end];
+            end -= k - f;
             let xk = y[k] - l1 * x1;
-            b[self.order[k] as usize] = xk;
+            b[i as usize] = xk;
             l1 = match row.len() {
                 0 => 0.0,
                 len => {
@@ -474,7 +477,8 @@ fn bfs_last_level(g: &Adjacency, root: usize, last: &mut Vec<u32>) -> usize {
 }
 
 /// First column of each row's envelope, in elimination numbering: the smallest position among
-/// the row's neighbours before it (the row itself when none).
+/// the row's neighbours before it, at most k − 2: rows of at least two entries (a zero or two
+/// in a few rows) keep the passes on one branch.
 fn envelope_first(g: &Adjacency, order: &[u32], position: &[u32]) -> Vec<u32> {
     order
         .iter()
@@ -483,7 +487,7 @@ fn envelope_first(g: &Adjacency, order: &[u32], position: &[u32]) -> Vec<u32> {
             g.of_node(i as usize)
                 .iter()
                 .map(|&w| position[w as usize])
-                .fold(k as u32, u32::min)
+                .fold(k.saturating_sub(2) as u32, u32::min)
         })
         .collect()
 }
