@@ -100,19 +100,34 @@ fn model(file: &str, speed_kmh: f64, vertical_plane: bool) -> Model {
     Model::new(&cfg, speed_kmh / 3.6).expect("model")
 }
 
-/// Least mean time of one solve, s, over forty batches of `reps` solves of `rhs` (copied each time).
-fn time_solve(rhs: &[f64], reps: usize, solve: &mut dyn FnMut(&mut [f64])) -> f64 {
-    let mut b = rhs.to_vec();
-    let mut best = f64::INFINITY;
-    for _ in 0..40 {
-        let t = Instant::now();
-        for _ in 0..reps {
-            b.copy_from_slice(rhs);
-            solve(black_box(&mut b));
-        }
-        best = best.min(t.elapsed().as_secs_f64() / reps as f64);
+/// Mean time of one solve, s, over a batch of `reps` solves of `rhs` (copied each time).
+fn time_batch(rhs: &[f64], b: &mut [f64], reps: usize, solve: &mut dyn FnMut(&mut [f64])) -> f64 {
+    let t = Instant::now();
+    for _ in 0..reps {
+        b.copy_from_slice(rhs);
+        solve(black_box(b));
     }
-    best
+    t.elapsed().as_secs_f64() / reps as f64
+}
+
+/// Batches of the old and the new solve in turn (the machine is shared: its load drifts):
+/// the best time of each and the median of the per-pair ratios old/new.
+fn compare(
+    rhs: &[f64],
+    old: &mut dyn FnMut(&mut [f64]),
+    new: &mut dyn FnMut(&mut [f64]),
+) -> (f64, f64, f64) {
+    let mut b = rhs.to_vec();
+    let (mut best_old, mut best_new, mut ratios) = (f64::INFINITY, f64::INFINITY, Vec::new());
+    for _ in 0..60 {
+        let t_old = time_batch(rhs, &mut b, 20, old);
+        let t_new = time_batch(rhs, &mut b, 20, new);
+        best_old = best_old.min(t_old);
+        best_new = best_new.min(t_new);
+        ratios.push(t_old / t_new);
+    }
+    ratios.sort_by(f64::total_cmp);
+    (best_old, best_new, ratios[ratios.len() / 2])
 }
 
 fn solve(c: &mut Criterion) {
@@ -142,13 +157,13 @@ fn solve(c: &mut Criterion) {
             chol.coupled(),
             factor_s * 1e3
         );
-        let old = time_solve(&rhs, 30, &mut |b| faer.solve_in_place(b));
-        let new = time_solve(&rhs, 30, &mut |b| chol.solve_in_place(b));
+        let (old, new, ratio) = compare(&rhs, &mut |b| faer.solve_in_place(b), &mut |b| {
+            chol.solve_in_place(b)
+        });
         println!(
-            "{name}: solve faer {:.1} µs, envelope {:.1} µs, ratio {:.2}",
+            "{name}: solve (best) faer {:.1} µs, envelope {:.1} µs; median ratio {ratio:.2}",
             old * 1e6,
             new * 1e6,
-            old / new
         );
         let mut b = rhs.clone();
         g.bench_function(format!("{name}: faer simplicial AMD"), |bench| {

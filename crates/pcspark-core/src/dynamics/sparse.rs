@@ -14,7 +14,7 @@
 //!   over the same rows in reverse; the permutation is folded into the first and last pass and
 //!   nothing is allocated per call.
 //!
-//! Sizes and times measured on the EN 50318 K_eff: see [`Cholesky`].
+//! Sizes and times measured on the EN 50318 K_eff, and what was tried and lost: see [`Cholesky`].
 
 use crate::error::{Error, Result};
 use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
@@ -84,12 +84,22 @@ const MAX_ENVELOPE: usize = 200_000_000;
 /// An LLᵀ factorisation of the lower triangle of an SPD matrix, in envelope form
 /// (L = L̃·D with L̃ unit lower triangular).
 ///
-/// Measured (bench `solve`, which prints these): EN 50318:2002 3-D K_eff, 14 620 coupled DOFs:
-/// nnz(L) 164 724 with faer's AMD (simplicial CSC, `usize` row indices: 16 bytes an entry),
-/// 160 167 with faer in this RCM order, and the RCM envelope holds 147 020 entries below the
-/// diagonal (8 bytes each, no index), i.e. no more than AMD's pattern. 2018 3-D (26 361 coupled):
-/// 297 429 (AMD), 289 725 (RCM), envelope 265 206. 2002 vertical plane (4 880 coupled): 33 913
-/// (AMD on all 14 648 DOFs), envelope 19 738.
+/// Measured (bench `solve`, which prints these; the machine shared, so ratios are medians of
+/// interleaved batches against faer's simplicial AMD solve, the solver used before):
+///
+/// | K_eff | coupled DOFs | nnz(L) faer AMD | faer, RCM order | envelope (+ diagonal) | solve ratio |
+/// |---|---|---|---|---|---|
+/// | 2002 3-D | 14 620 of 14 648 | 164 724 | 160 167 | 147 043 | 1.5 |
+/// | 2018 3-D | 26 361 of 26 409 | 297 429 | 289 725 | 265 382 | 1.5–1.8 |
+/// | 2002 vertical plane | 4 880 of 14 648 | 33 913 | 34 195 | 19 745 | 1.9–2.0 |
+///
+/// The envelope holds fewer entries than AMD's pattern and needs no row index (8 bytes an
+/// entry against 16), so the 2002 3-D factor fits a 2 MB L2 cache. Tried and lost: two
+/// interleaved chains A/B cut at an RCM level (the second chain's profile grows, ratio 1.3);
+/// a second, column-wise copy of L̃ so that the backward pass is dot products as well (2.4 on
+/// the vertical plane but 1.35 on 3-D, where the two copies overflow L2); a uniform band of
+/// the widest row (263 k entries, slower); rows padded to even starts for aligned pairs (no
+/// measurable change).
 #[derive(Clone)]
 pub struct Cholesky {
     n: usize,
