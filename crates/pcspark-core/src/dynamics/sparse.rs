@@ -89,9 +89,9 @@ const MAX_ENVELOPE: usize = 200_000_000;
 ///
 /// | K_eff | coupled DOFs | nnz(L) faer AMD | faer, RCM order | envelope (+ diagonal) | solve ratio |
 /// |---|---|---|---|---|---|
-/// | 2002 3-D | 14 620 of 14 648 | 164 724 | 160 167 | 147 043 | 1.5 |
-/// | 2018 3-D | 26 361 of 26 409 | 297 429 | 289 725 | 265 382 | 1.5–1.8 |
-/// | 2002 vertical plane | 4 880 of 14 648 | 33 913 | 34 195 | 19 745 | 1.9–2.0 |
+/// | 2002 3-D | 14 620 of 14 648 | 164 724 | 160 167 | 147 043 | 1.8–1.85 |
+/// | 2018 3-D | 26 361 of 26 409 | 297 429 | 289 725 | 265 382 | 1.7–1.8 |
+/// | 2002 vertical plane | 4 880 of 14 648 | 33 913 | 34 195 | 19 745 | 2.15 |
 ///
 /// The envelope holds fewer entries than AMD's pattern and needs no row index (8 bytes an
 /// entry against 16), so the 2002 3-D factor fits a 2 MB L2 cache. Tried and lost: two
@@ -99,7 +99,8 @@ const MAX_ENVELOPE: usize = 200_000_000;
 /// a second, column-wise copy of L̃ so that the backward pass is dot products as well (2.4 on
 /// the vertical plane but 1.35 on 3-D, where the two copies overflow L2); a uniform band of
 /// the widest row (263 k entries, slower); rows padded to even starts for aligned pairs (no
-/// measurable change).
+/// measurable change); the backward pass by groups of four rows (ratio 1.5: the in-group
+/// triangle and the four-way sweep cost more than the waits they save; pairs won).
 #[derive(Clone)]
 pub struct Cholesky {
     n: usize,
