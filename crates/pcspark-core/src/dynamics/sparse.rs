@@ -100,7 +100,8 @@ const MAX_ENVELOPE: usize = 200_000_000;
 /// the vertical plane but 1.35 on 3-D, where the two copies overflow L2); a uniform band of
 /// the widest row (263 k entries, slower); rows padded to even starts for aligned pairs (no
 /// measurable change); the backward pass by groups of four rows (ratio 1.5: the in-group
-/// triangle and the four-way sweep cost more than the waits they save; pairs won).
+/// triangle and the four-way sweep cost more than the waits they save; pairs won); pairs that
+/// keep their contributions to the next pair in registers (1.3: more branches per pair).
 #[derive(Clone)]
 pub struct Cholesky {
     n: usize,
