@@ -52,7 +52,8 @@ impl Bar {
     #[inline]
     pub fn state_of_chord(&self, d: &[f64; 3]) -> BarState {
         let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        let n = [d[0] / l, d[1] / l, d[2] / l];
+        let inv_l = 1.0 / l;
+        let n = [d[0] * inv_l, d[1] * inv_l, d[2] * inv_l];
         let force = self.ea_n * (l - self.l0_m) / self.l0_m;
         let slack = self.tension_only && force <= 0.0;
         BarState {

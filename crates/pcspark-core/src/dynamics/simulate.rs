@@ -353,8 +353,9 @@ impl Model {
 /// to convergence, which has no such bound.
 #[derive(Debug, Clone, PartialEq)]
 struct LagBound {
-    /// Per bar: (E·A/L₀)·Δt²/m (0 for the droppers, whose change is iterated).
-    coef: Vec<f64>,
+    /// Per bar: (c², c²/l²) with c = (E·A/L₀)·Δt²/m and l its reference length (c = 0 for the
+    /// droppers, whose change is iterated), for [`Structure::add_dynamic_force`].
+    coef: Vec<(f64, f64)>,
 }
 
 impl LagBound {
@@ -367,11 +368,14 @@ impl LagBound {
             .iter()
             .map(|b| {
                 let m = s.mass_kg[b.nodes[0]].min(s.mass_kg[b.nodes[1]]);
-                if b.tension_only || m <= 0.0 {
+                let [xa, xb] = b.nodes.map(|n| s.coords[n]);
+                let l2: f64 = (0..3).map(|i| (xb[i] - xa[i]).powi(2)).sum();
+                let c = if b.tension_only || m <= 0.0 {
                     0.0
                 } else {
                     b.ea_n / b.l0_m * dt_s * dt_s / m
-                }
+                };
+                (c * c, c * c / l2)
             })
             .collect();
         LagBound { coef }

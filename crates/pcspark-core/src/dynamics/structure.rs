@@ -97,8 +97,9 @@ impl Structure {
     /// out += f_int(u) + β·K₀·v in one pass over the elements: the exact internal force and the
     /// stiffness-proportional damping force (`blocks` the bar tangents of K₀; chords, bends and
     /// springs are linear, so theirs is their force at X + u + β·v). Returns the number of slack
-    /// tension-only bars and max over the bars of `rotation_coef[bar]`·sin φ, φ the bar's
-    /// rotation from its reference direction (the one-pass stepping's stability measure).
+    /// tension-only bars and max over the bars of c·sin φ, φ the bar's rotation from its
+    /// reference direction and `rotation_coef[bar]` = (c², c²/|X_b − X_a|²) (the one-pass
+    /// stepping's stability measure: sin²φ = 1 − (n·(X_b − X_a))²/|X_b − X_a|²).
     #[allow(clippy::too_many_arguments)]
     pub fn add_dynamic_force(
         &self,
@@ -106,11 +107,11 @@ impl Structure {
         u: &[f64],
         v: &[f64],
         beta_s: f64,
-        rotation_coef: &[f64],
+        rotation_coef: &[(f64, f64)],
         out: &mut [f64],
     ) -> (usize, f64) {
         let (mut slack, mut rotation2) = (0, 0.0f64);
-        for ((bar, k), &c) in self.bars.iter().zip(blocks).zip(rotation_coef) {
+        for ((bar, k), &(c2, c2_l2)) in self.bars.iter().zip(blocks).zip(rotation_coef) {
             let [a, b] = bar.nodes;
             let (xa, xb) = (self.coords[a], self.coords[b]);
             let d0: [f64; 3] = std::array::from_fn(|i| xb[i] - xa[i]);
@@ -119,8 +120,7 @@ impl Structure {
             let s = bar.state_of_chord(&d);
             slack += usize::from(s.slack);
             let dot = d0[0] * s.n[0] + d0[1] * s.n[1] + d0[2] * s.n[2];
-            let l0 = d0[0] * d0[0] + d0[1] * d0[1] + d0[2] * d0[2];
-            rotation2 = rotation2.max(c * c * (1.0 - dot * dot / l0));
+            rotation2 = rotation2.max(c2 - c2_l2 * dot * dot);
             for i in 0..3 {
                 let damping = k[i][0] * dv[0] + k[i][1] * dv[1] + k[i][2] * dv[2];
                 let f = s.force_n * s.n[i] + beta_s * damping;
