@@ -64,13 +64,19 @@ impl Bar {
         }
     }
 
+    /// The material and geometric stiffness (E·A/L₀, N/l) of the tangent, N/m (zero when slack):
+    /// K = material·n nᵀ + geometric·(I − n nᵀ).
+    pub fn tangent_stiffness(&self, s: &BarState) -> [f64; 2] {
+        if s.slack {
+            [0.0; 2]
+        } else {
+            [self.ea_n / self.l0_m, s.force_n / s.l_m]
+        }
+    }
+
     /// The 3×3 block K of the tangent [[K, −K], [−K, K]].
     pub fn tangent_block(&self, s: &BarState) -> [[f64; 3]; 3] {
-        if s.slack {
-            return [[0.0; 3]; 3];
-        }
-        let material = self.ea_n / self.l0_m;
-        let geometric = s.force_n / s.l_m;
+        let [material, geometric] = self.tangent_stiffness(s);
         let mut k = [[0.0; 3]; 3];
         for (i, row) in k.iter_mut().enumerate() {
             for (j, kij) in row.iter_mut().enumerate() {

@@ -12,7 +12,7 @@ use super::linear::{Linearised, Remainder};
 use super::pantograph::Pantograph;
 use super::sparse::{Cholesky, SymMatrix};
 use super::statics::{self, add_fixed_diagonal};
-use super::structure::Structure;
+use super::structure::{ReferenceBar, Structure};
 use crate::check;
 use crate::error::{Error, Result};
 use crate::limits;
@@ -321,8 +321,8 @@ impl Model {
             }
         } else {
             self.linear.record_droppers(s, &st.u, remainder);
-            let coef = &self.lag_bound.coef;
-            let (slack, rotation) = s.add_dynamic_force(blocks, &st.u, &st.v, beta, coef, r_cat);
+            let bars = &self.lag_bound.bars;
+            let (slack, rotation) = s.add_dynamic_force(bars, &st.u, &st.v, beta, r_cat);
             Pass { slack, rotation }
         };
         for p in &self.pantographs {
@@ -353,9 +353,9 @@ impl Model {
 /// to convergence, which has no such bound.
 #[derive(Debug, Clone, PartialEq)]
 struct LagBound {
-    /// Per bar: (c², c²/l²) with c = (E·A/L₀)·Δt²/m and l its reference length (c = 0 for the
-    /// droppers, whose change is iterated), for [`Structure::add_dynamic_force`].
-    coef: Vec<(f64, f64)>,
+    /// Per bar: its reference tangent and c = (E·A/L₀)·Δt²/m (c = 0 for the droppers, whose
+    /// change is iterated), for [`Structure::add_dynamic_force`].
+    bars: Vec<ReferenceBar>,
 }
 
 impl LagBound {
@@ -368,17 +368,16 @@ impl LagBound {
             .iter()
             .map(|b| {
                 let m = s.mass_kg[b.nodes[0]].min(s.mass_kg[b.nodes[1]]);
-                let [xa, xb] = b.nodes.map(|n| s.coords[n]);
-                let l2: f64 = (0..3).map(|i| (xb[i] - xa[i]).powi(2)).sum();
-                let c = if b.tension_only || m <= 0.0 {
+                if b.tension_only || m <= 0.0 {
                     0.0
                 } else {
                     b.ea_n / b.l0_m * dt_s * dt_s / m
-                };
-                (c * c, c * c / l2)
+                }
             })
-            .collect();
-        LagBound { coef }
+            .collect::<Vec<f64>>();
+        LagBound {
+            bars: s.reference_bars(&coef),
+        }
     }
 }
 

@@ -7,6 +7,21 @@ use super::element::{Bar, Bend, Chord};
 /// Gravitational acceleration, m/s².
 pub const GRAVITY_M_S2: f64 = 9.81;
 
+/// Constants of one bar for [`Structure::add_dynamic_force`]: its tangent at the reference
+/// state K₀ = k_g·I + (k_m − k_g)·n₀n₀ᵀ (n₀ = d₀/|d₀|, d₀ = X_b − X_a: 2 numbers instead of a
+/// 3×3 block, less memory to stream per step) and the coefficients of the stability measure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceBar {
+    /// k_g = N₀/l₀, N/m.
+    pub geometric_n_m: f64,
+    /// (k_m − k_g)/|d₀|², N/m³.
+    pub material_excess_n_m3: f64,
+    /// c².
+    pub c2: f64,
+    /// c²/|d₀|², 1/m².
+    pub c2_per_l2: f64,
+}
+
 /// A grounded linear spring on one degree of freedom.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Spring {
@@ -94,24 +109,43 @@ impl Structure {
         slack
     }
 
+    /// The per-bar constants of [`Self::add_dynamic_force`] at the reference state, with the
+    /// stability-measure coefficient `c[bar]`.
+    pub fn reference_bars(&self, c: &[f64]) -> Vec<ReferenceBar> {
+        self.bars
+            .iter()
+            .zip(c)
+            .map(|(bar, &c)| {
+                let [xa, xb] = bar.nodes.map(|n| self.coords[n]);
+                let s = bar.state(&xa, &xb);
+                let [material, geometric] = bar.tangent_stiffness(&s);
+                let l2 = s.l_m * s.l_m;
+                ReferenceBar {
+                    geometric_n_m: geometric,
+                    material_excess_n_m3: (material - geometric) / l2,
+                    c2: c * c,
+                    c2_per_l2: c * c / l2,
+                }
+            })
+            .collect()
+    }
+
     /// out += f_int(u) + β·K₀·v in one pass over the elements: the exact internal force and the
-    /// stiffness-proportional damping force (`blocks` the bar tangents of K₀; chords, bends and
+    /// stiffness-proportional damping force (K₀ of the bars from `refs`; chords, bends and
     /// springs are linear, so theirs is their force at X + u + β·v). Returns the number of slack
     /// tension-only bars and max over the bars of c·sin φ, φ the bar's rotation from its
-    /// reference direction and `rotation_coef[bar]` = (c², c²/|X_b − X_a|²) (the one-pass
-    /// stepping's stability measure: sin²φ = 1 − (n·(X_b − X_a))²/|X_b − X_a|²).
-    #[allow(clippy::too_many_arguments)]
+    /// reference direction (the one-pass stepping's stability measure:
+    /// sin²φ = 1 − (n·d₀)²/|d₀|², d₀ = X_b − X_a).
     pub fn add_dynamic_force(
         &self,
-        blocks: &[[[f64; 3]; 3]],
+        refs: &[ReferenceBar],
         u: &[f64],
         v: &[f64],
         beta_s: f64,
-        rotation_coef: &[(f64, f64)],
         out: &mut [f64],
     ) -> (usize, f64) {
         let (mut slack, mut rotation2) = (0, 0.0f64);
-        for ((bar, k), &(c2, c2_l2)) in self.bars.iter().zip(blocks).zip(rotation_coef) {
+        for (bar, r) in self.bars.iter().zip(refs) {
             let [a, b] = bar.nodes;
             let (xa, xb) = (self.coords[a], self.coords[b]);
             let d0: [f64; 3] = std::array::from_fn(|i| xb[i] - xa[i]);
@@ -120,9 +154,11 @@ impl Structure {
             let s = bar.state_of_chord(&d);
             slack += usize::from(s.slack);
             let dot = d0[0] * s.n[0] + d0[1] * s.n[1] + d0[2] * s.n[2];
-            rotation2 = rotation2.max(c2 - c2_l2 * dot * dot);
+            rotation2 = rotation2.max(r.c2 - r.c2_per_l2 * dot * dot);
+            // K₀·dv = k_g·dv + (k_m − k_g)·n₀(n₀·dv), n₀ = d₀/|d₀|.
+            let along = r.material_excess_n_m3 * (d0[0] * dv[0] + d0[1] * dv[1] + d0[2] * dv[2]);
             for i in 0..3 {
-                let damping = k[i][0] * dv[0] + k[i][1] * dv[1] + k[i][2] * dv[2];
+                let damping = r.geometric_n_m * dv[i] + along * d0[i];
                 let f = s.force_n * s.n[i] + beta_s * damping;
                 out[3 * a + i] -= f;
                 out[3 * b + i] += f;
