@@ -320,7 +320,9 @@ impl Model {
                 rotation: 0.0,
             }
         } else {
-            self.linear.record_droppers(s, &st.u, remainder);
+            if self.one_pass {
+                self.linear.record_droppers(s, &st.u, remainder);
+            }
             let bars = &self.lag_bound.bars;
             let (slack, rotation) = s.add_dynamic_force(bars, &st.u, &st.v, beta, r_cat);
             Pass { slack, rotation }
@@ -941,29 +943,30 @@ pub fn simulate(config: &Config, speed_m_s: f64) -> Result<(Model, RunOutput)> {
 mod tests {
     use super::*;
 
-    /// The linearised stepping accepts a step on the remainder of the droppers and the contact
-    /// only; a fresh evaluation of the whole residual at every accepted state must agree, i.e.
-    /// be within the tolerance too (coarse 5-span 2018 model, 0.6 s, droppers slackening).
-    #[test]
-    fn linearised_steps_leave_a_full_residual_within_the_tolerance() {
+    /// 5 spans of the 2018 catenary, evaluated over the third.
+    fn five_span_2018() -> Config {
         let text = include_str!("../../../../python/pcspark/data/en50318_2018.toml");
         let mut c = Config::from_toml(text).unwrap();
         c.catenary.spans = 5;
-        c.simulation.element_length_m = 1.0;
-        c.simulation.dt_s = 2e-3;
         c.simulation.evaluation_first_span = 2;
         c.simulation.evaluation_spans = 1;
-        c.simulation.linearised_cables = true;
-        let model = Model::new(&c, 320.0 / 3.6).unwrap();
+        c
+    }
+
+    /// Run `steps` steps of `c` at 320 km/h and give `check` the step index, the time, the
+    /// run and a fresh evaluation of the whole residual at every accepted state.
+    fn with_fresh_residuals(
+        c: &Config,
+        steps: usize,
+        mut check: impl FnMut(usize, f64, &Run, &[f64]),
+    ) {
+        let model = Model::new(c, 320.0 / 3.6).unwrap();
         let mut run = Run::new(&model).unwrap();
         let mut r = vec![0.0; model.dofs()];
-        let (mut forces, mut active) = (vec![0.0; 1], Vec::new());
+        let (mut forces, mut active) = (vec![0.0; model.pantographs.len()], Vec::new());
         let mut remainder = run.remainder.clone();
-        let (mut solves, mut slack) = (0, 0);
-        for _ in 0..300 {
+        for k in 0..steps {
             run.step().unwrap();
-            solves += run.output.iterations.last().unwrap() - 1;
-            slack += run.output.slack_droppers.last().unwrap();
             let t = run.time_s();
             model.residual(
                 &run.state,
@@ -973,12 +976,29 @@ mod tests {
                 &mut active,
                 &mut remainder,
             );
+            check(k, t, &run, &r);
+        }
+    }
+
+    /// The linearised stepping accepts a step on the remainder of the droppers and the contact
+    /// only; a fresh evaluation of the whole residual at every accepted state must agree, i.e.
+    /// be within the tolerance too (coarse 5-span 2018 model, 0.6 s, droppers slackening).
+    #[test]
+    fn linearised_steps_leave_a_full_residual_within_the_tolerance() {
+        let mut c = five_span_2018();
+        c.simulation.element_length_m = 1.0;
+        c.simulation.dt_s = 2e-3;
+        c.simulation.linearised_cables = true;
+        let (mut solves, mut slack) = (0, 0);
+        with_fresh_residuals(&c, 300, |_, t, run, r| {
+            solves += run.output.iterations.last().unwrap() - 1;
+            slack += run.output.slack_droppers.last().unwrap();
             let worst = r.iter().fold(0.0f64, |w, x| w.max(x.abs()));
             assert!(
                 worst <= 1.001 * c.simulation.tolerance_n,
                 "t = {t}: residual {worst} N"
             );
-        }
+        });
         assert!(solves >= 300 && slack > 0, "{solves} solves, {slack} slack");
     }
 
@@ -990,37 +1010,19 @@ mod tests {
     /// 0.6 s; observed: ≤ 1.2 N across, ≤ 36 N along track, 123 of 1 200 steps iterated).
     #[test]
     fn one_pass_defect_of_the_exact_cables_stays_small() {
-        let text = include_str!("../../../../python/pcspark/data/en50318_2018.toml");
-        let mut c = Config::from_toml(text).unwrap();
-        c.catenary.spans = 5;
-        c.simulation.evaluation_first_span = 2;
-        c.simulation.evaluation_spans = 1;
+        let mut c = five_span_2018();
         c.simulation.stepping = Stepping::OnePass;
-        let model = Model::new(&c, 320.0 / 3.6).unwrap();
-        let mut run = Run::new(&model).unwrap();
-        let mut r = vec![0.0; model.dofs()];
-        let (mut forces, mut active) = (vec![0.0; 1], Vec::new());
-        let mut remainder = run.remainder.clone();
-        let n_cat = model.catenary.structure.dofs();
         let mut worst = vec![[0.0f64; 2]; 3];
-        for k in 0..1200 {
-            run.step().unwrap();
-            let t = run.time_s();
-            model.residual(
-                &run.state,
-                t,
-                &mut forces,
-                &mut r,
-                &mut active,
-                &mut remainder,
-            );
+        let mut iterated = 0;
+        with_fresh_residuals(&c, 1200, |k, _, run, r| {
             let w = &mut worst[k / 400];
+            let n_cat = run.model.catenary.structure.dofs();
             for (i, x) in r[..n_cat].iter().enumerate() {
                 let axis = usize::from(i % 3 != 0);
                 w[axis] = w[axis].max(x.abs());
             }
-        }
-        let iterated = run.output.converged_steps;
+            iterated = run.output.converged_steps;
+        });
         assert!(iterated < 300, "{iterated} of 1200 steps iterated");
         for (third, [along, across]) in worst.iter().enumerate() {
             assert!(
