@@ -64,6 +64,16 @@ pub struct State {
 }
 
 impl State {
+    /// (u, v, a).
+    pub fn slices(&self) -> (&[f64], &[f64], &[f64]) {
+        (&self.u, &self.v, &self.a)
+    }
+
+    /// (u, v, a), mutable.
+    pub fn slices_mut(&mut self) -> (&mut [f64], &mut [f64], &mut [f64]) {
+        (&mut self.u, &mut self.v, &mut self.a)
+    }
+
     /// At rest at the reference configuration.
     pub fn at_rest(dofs: usize) -> State {
         State {

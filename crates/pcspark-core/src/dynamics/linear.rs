@@ -39,11 +39,119 @@ struct DropperBasis {
     axial_n_m: f64,
 }
 
+/// f_int(0) + K₀·x at the free degrees of freedom of the catenary: K₀ restricted to
+/// free × free (the fixed degrees of freedom never move, so their columns contribute nothing,
+/// and the residual zeroes their rows), assembled once. Its work scales with the free degrees
+/// of freedom, a third of them in the vertical plane, where the element loop
+/// ([`Structure::add_tangent_product`]) visits every one.
+///
+/// Numbered by free degree of freedom, K₀ is banded: the wires' nodes are numbered along
+/// them, so chords, bars and bends couple a row to the rows a few places away. Each offset
+/// that at least a quarter of the rows use is kept as a whole diagonal (zeros where a row
+/// lacks it), a loop over contiguous arrays that vectorises; the other entries (droppers,
+/// supports, wire ends) are kept as a list.
+#[derive(Debug, Clone, PartialEq)]
+struct FreeStiffness {
+    /// The free degree of freedom of each row.
+    rows: Vec<u32>,
+    /// f_int(0) of each row, N.
+    static_force_n: Vec<f64>,
+    /// (offset o, K₀[k][k + o] for every row k, N/m).
+    diagonals: Vec<(isize, Vec<f64>)>,
+    /// The other entries: (row, column, K₀ in N/m).
+    scattered: Vec<(u32, u32, f64)>,
+}
+
+/// Scratch of [`FreeStiffness::add`]: x and f_int(0) + K₀·x per row.
+#[derive(Debug, Clone, PartialEq)]
+struct FreeScratch {
+    x: Vec<f64>,
+    y: Vec<f64>,
+}
+
+impl FreeStiffness {
+    /// From the triplets of K₀ (fixed degrees of freedom left out; duplicates are summed) and
+    /// f_int(0) of every degree of freedom.
+    fn new(fixed: &[bool], k0: &[(usize, usize, f64)], static_force_n: &[f64]) -> Self {
+        let rows: Vec<usize> = (0..fixed.len()).filter(|&i| !fixed[i]).collect();
+        let n = rows.len();
+        let mut row_of = vec![usize::MAX; fixed.len()];
+        for (k, &i) in rows.iter().enumerate() {
+            row_of[i] = k;
+        }
+        let mut by_offset: std::collections::BTreeMap<isize, Vec<(usize, f64)>> =
+            std::collections::BTreeMap::new();
+        for &(i, j, v) in k0 {
+            let (k, c) = (row_of[i], row_of[j]);
+            by_offset
+                .entry(c as isize - k as isize)
+                .or_default()
+                .push((k, v));
+        }
+        let (mut diagonals, mut scattered) = (Vec::new(), Vec::new());
+        for (offset, entries) in by_offset {
+            let mut d = vec![0.0; n];
+            let mut used = vec![false; n];
+            for &(k, v) in &entries {
+                d[k] += v;
+                used[k] = true;
+            }
+            if 4 * used.iter().filter(|&&u| u).count() >= n {
+                diagonals.push((offset, d));
+            } else {
+                let at = |k: usize| (k as u32, (k as isize + offset) as u32, d[k]);
+                scattered.extend((0..n).filter(|&k| used[k]).map(at));
+            }
+        }
+        FreeStiffness {
+            static_force_n: rows.iter().map(|&i| static_force_n[i]).collect(),
+            rows: rows.iter().map(|&i| i as u32).collect(),
+            diagonals,
+            scattered,
+        }
+    }
+
+    /// Scratch for [`Self::add`].
+    fn scratch(&self) -> FreeScratch {
+        let n = self.rows.len();
+        FreeScratch {
+            x: vec![0.0; n],
+            y: vec![0.0; n],
+        }
+    }
+
+    /// out += f_int(0) + K₀·(u + β·v) at the free rows.
+    fn add(&self, u: &[f64], v: &[f64], beta_s: f64, scratch: &mut FreeScratch, out: &mut [f64]) {
+        let FreeScratch { x, y } = scratch;
+        for (x, &i) in x.iter_mut().zip(&self.rows) {
+            let i = i as usize;
+            *x = u[i] + beta_s * v[i];
+        }
+        y.copy_from_slice(&self.static_force_n);
+        let n = self.rows.len() as isize;
+        for (offset, d) in &self.diagonals {
+            // The rows k with 0 ≤ k + offset < n.
+            let (lo, hi) = ((-offset).clamp(0, n), (n - offset).clamp(0, n));
+            let xs = &x[(lo + offset) as usize..(hi + offset) as usize];
+            let (lo, hi) = (lo as usize, hi as usize);
+            for ((yk, dk), xk) in y[lo..hi].iter_mut().zip(&d[lo..hi]).zip(xs) {
+                *yk += dk * xk;
+            }
+        }
+        for &(k, c, v) in &self.scattered {
+            y[k as usize] += v * x[c as usize];
+        }
+        for (&i, yk) in self.rows.iter().zip(y.iter()) {
+            out[i as usize] += yk;
+        }
+    }
+}
+
 /// The constant data of the linearised internal force.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Linearised {
-    /// f_int(0) per catenary degree of freedom, N.
-    static_force_n: Vec<f64>,
+    /// f_int(0) + K₀·x over the free degrees of freedom.
+    stiffness: FreeStiffness,
     droppers: Vec<DropperBasis>,
 }
 
@@ -68,7 +176,7 @@ impl Linearised {
             })
             .collect();
         Linearised {
-            static_force_n,
+            stiffness: FreeStiffness::new(&s.fixed, &s.tangent_triplets(&zero), &static_force_n),
             droppers,
         }
     }
@@ -78,24 +186,19 @@ impl Linearised {
         self.droppers.len()
     }
 
-    /// out += f_int(0) + K₀·(u + β·v) + Σ N_d(u) for the catenary (`blocks` the bar tangents
-    /// of K₀); each N_d and slack state is stored in `rem` for [`Remainder::update`]. Returns
-    /// the number of slack droppers.
-    #[allow(clippy::too_many_arguments)]
+    /// out += f_int(0) + K₀·(u + β·v) + Σ N_d(u) for the catenary at its free degrees of
+    /// freedom (the fixed rows are left to be zeroed); each N_d and slack state is stored in
+    /// `rem` for [`Remainder::update`]. Returns the number of slack droppers.
     pub fn add_forces(
         &self,
         s: &Structure,
-        blocks: &[[[f64; 3]; 3]],
         u: &[f64],
         v: &[f64],
         beta_s: f64,
         rem: &mut Remainder,
         out: &mut [f64],
     ) -> usize {
-        for (o, f) in out.iter_mut().zip(&self.static_force_n) {
-            *o += f;
-        }
-        s.add_tangent_product(blocks, |i| u[i] + beta_s * v[i], 1.0, out);
+        self.stiffness.add(u, v, beta_s, &mut rem.scratch, out);
         let mut slack = 0;
         for (k, d) in self.droppers.iter().enumerate() {
             let (f, is_slack) = self.correction(s, d, u);
@@ -145,6 +248,8 @@ pub struct Remainder {
     pub terms: Vec<SlackDropper>,
     /// gᵀΔ of every term in the last update.
     applied: Vec<f64>,
+    /// Scratch of [`Linearised::add_forces`].
+    scratch: FreeScratch,
 }
 
 impl Remainder {
@@ -156,6 +261,7 @@ impl Remainder {
             slack: vec![false; n],
             terms: Vec::new(),
             applied: Vec::new(),
+            scratch: lin.stiffness.scratch(),
         }
     }
 
@@ -246,5 +352,59 @@ fn add_pair(s: &Structure, bar: usize, f: &[f64; 3], out: &mut [f64]) {
     for i in 0..3 {
         out[3 * a + i] -= f[i];
         out[3 * b + i] += f[i];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::Config;
+    use crate::dynamics::catenary::Catenary;
+
+    /// The compact product over the free degrees of freedom, f_int(0) + K₀·(u + β·v), equals
+    /// the straightforward evaluation (the exact internal force at u = 0 plus the element loop
+    /// over every bar's 3×3 tangent block, chord, bend and spring) at every free row to
+    /// rounding, and leaves the fixed rows alone; pseudo-random u and v, zero at the fixed
+    /// degrees of freedom, which never move (coarse 5-span 2002 catenary, 3-D and vertical
+    /// plane; about 0.1 s).
+    #[test]
+    fn free_stiffness_product_equals_the_element_loop() {
+        let text = include_str!("../../../../python/pcspark/data/en50318_2002.toml");
+        let mut cat = Config::from_toml(text).unwrap().catenary;
+        cat.spans = 5;
+        for vertical_plane in [false, true] {
+            let mut catenary = Catenary::build(&cat, 1.0).unwrap();
+            if vertical_plane {
+                catenary = catenary.into_vertical_plane();
+            }
+            let s = &catenary.structure;
+            let n = s.dofs();
+            let zero = vec![0.0; n];
+            let blocks = s.tangent_blocks(&zero);
+            let bars: Vec<usize> = catenary.droppers.iter().map(|d| d.bar).collect();
+            let lin = Linearised::new(s, &bars, &blocks);
+            let moving = |i: usize, x: f64| if s.fixed[i] { 0.0 } else { x };
+            let u: Vec<f64> = (0..n)
+                .map(|i| moving(i, 0.02 * (0.37 * i as f64).sin()))
+                .collect();
+            let v: Vec<f64> = (0..n).map(|i| moving(i, (0.91 * i as f64).cos())).collect();
+            let beta_s = 2e-3;
+            let mut expected = vec![0.0; n];
+            s.add_internal_force(&zero, &mut expected);
+            s.add_tangent_product(&blocks, |i| u[i] + beta_s * v[i], 1.0, &mut expected);
+            let mut got = vec![0.0; n];
+            let mut scratch = lin.stiffness.scratch();
+            lin.stiffness.add(&u, &v, beta_s, &mut scratch, &mut got);
+            let scale = expected.iter().fold(0.0f64, |w, f| w.max(f.abs()));
+            assert!(scale > 1.0, "a test load that moves the wires: {scale} N");
+            for i in 0..n {
+                let want = if s.fixed[i] { 0.0 } else { expected[i] };
+                assert!(
+                    (got[i] - want).abs() <= 1e-11 * scale,
+                    "vertical plane {vertical_plane}, dof {i}: {} N, element loop {want} N",
+                    got[i]
+                );
+            }
+        }
     }
 }

@@ -36,8 +36,6 @@ pub struct Model {
     fixed: Vec<bool>,
     /// The free degrees of freedom, ascending (fixed ones stay at rest: the stepping skips them).
     free: FreeDofs,
-    /// Tangent blocks of the bars at the static equilibrium (stiffness-proportional damping).
-    reference_blocks: Vec<[[f64; 3]; 3]>,
     /// The droppers' linearisation (the remainder of the one-pass stepping) and the linearised
     /// internal force when the cables are linear (linearised cables or the vertical-plane model).
     linear: Linearised,
@@ -145,7 +143,6 @@ impl Model {
             load_n,
             fixed,
             free,
-            reference_blocks,
             linear,
             linear_cables,
             one_pass,
@@ -166,7 +163,7 @@ impl Model {
 
     /// Number of free degrees of freedom.
     pub fn free_dofs(&self) -> usize {
-        self.free.count
+        self.free.count()
     }
 
     /// The effective stiffness K_eff that every step solves with (the solve bench uses it).
@@ -310,11 +307,10 @@ impl Model {
         }
         let s = &self.catenary.structure;
         let beta = self.config.catenary.damping.beta_s;
-        let blocks = &self.reference_blocks;
         let pass = if self.linear_cables {
             let slack = self
                 .linear
-                .add_forces(s, blocks, &st.u, &st.v, beta, remainder, r_cat);
+                .add_forces(s, &st.u, &st.v, beta, remainder, r_cat);
             Pass {
                 slack,
                 rotation: 0.0,
@@ -383,15 +379,22 @@ impl LagBound {
     }
 }
 
-/// The free degrees of freedom as maximal runs of consecutive indices, so that the stepping's
-/// loops run over contiguous slices (in 3-D nearly all of them form a few runs).
+/// The free degrees of freedom, ascending, for the stepping's loops ([`Self::for_each`]). In
+/// 3-D nearly all of them form a few long runs of consecutive indices, which the loops visit
+/// as ranges (vectorised); in the vertical plane (one free degree of freedom per node) the runs
+/// are one long, and their per-run overhead dominated: there a list of indices is cheaper.
 #[derive(Debug, Clone, PartialEq)]
-struct FreeDofs {
-    runs: Vec<std::ops::Range<usize>>,
-    count: usize,
+enum FreeDofs {
+    /// Maximal runs of consecutive indices.
+    Runs(Vec<std::ops::Range<usize>>),
+    /// Every free index.
+    Indices(Vec<usize>),
 }
 
 impl FreeDofs {
+    /// Runs at least this long on average are visited as ranges.
+    const MIN_MEAN_RUN: usize = 8;
+
     fn new(fixed: &[bool]) -> FreeDofs {
         let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
         for i in (0..fixed.len()).filter(|&i| !fixed[i]) {
@@ -400,12 +403,39 @@ impl FreeDofs {
                 _ => runs.push(i..i + 1),
             }
         }
-        let count = runs.iter().map(ExactSizeIterator::len).sum();
-        FreeDofs { runs, count }
+        let count: usize = runs.iter().map(ExactSizeIterator::len).sum();
+        if count >= Self::MIN_MEAN_RUN * runs.len() {
+            FreeDofs::Runs(runs)
+        } else {
+            FreeDofs::Indices(runs.into_iter().flatten().collect())
+        }
     }
 
-    fn runs(&self) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
-        self.runs.iter().cloned()
+    /// Number of free degrees of freedom.
+    fn count(&self) -> usize {
+        match self {
+            FreeDofs::Runs(runs) => runs.iter().map(ExactSizeIterator::len).sum(),
+            FreeDofs::Indices(indices) => indices.len(),
+        }
+    }
+
+    /// Call `f` with every free degree of freedom, ascending.
+    #[inline(always)]
+    fn for_each(&self, mut f: impl FnMut(usize)) {
+        match self {
+            FreeDofs::Runs(runs) => {
+                for r in runs {
+                    for i in r.clone() {
+                        f(i);
+                    }
+                }
+            }
+            FreeDofs::Indices(indices) => {
+                for &i in indices {
+                    f(i);
+                }
+            }
+        }
     }
 }
 
@@ -737,22 +767,15 @@ impl<'m> Run<'m> {
         // The converged stepping's Newton matrix: K_eff and the active contacts (the droppers'
         // Woodbury terms belong to the one-pass remainder).
         self.remainder.terms.clear();
-        let (prev, st) = (&self.previous, &mut self.state);
-        for r in m.free.runs() {
-            let (pu, pv, pa) = (&prev.u[r.clone()], &prev.v[r.clone()], &prev.a[r.clone()]);
-            for (k, u) in st.u[r].iter_mut().enumerate() {
-                *u = nm.predict(pu[k], pv[k], pa[k]);
-            }
-        }
+        let (pu, pv, pa) = self.previous.slices();
+        let u = &mut self.state.u[..];
+        m.free.for_each(|i| u[i] = nm.predict(pu[i], pv[i], pa[i]));
         for iteration in 1..=m.config.simulation.max_iterations {
-            let (prev, st) = (&self.previous, &mut self.state);
-            for r in m.free.runs() {
-                let (pu, pv, pa) = (&prev.u[r.clone()], &prev.v[r.clone()], &prev.a[r.clone()]);
-                let (u, v) = (&st.u[r.clone()], &mut st.v[r.clone()]);
-                for (k, a) in st.a[r].iter_mut().enumerate() {
-                    (*a, v[k]) = nm.kinematics(u[k], pu[k], pv[k], pa[k]);
-                }
-            }
+            let (pu, pv, pa) = self.previous.slices();
+            let st = &mut self.state;
+            let (u, v, a) = (&st.u[..], &mut st.v[..], &mut st.a[..]);
+            m.free
+                .for_each(|i| (a[i], v[i]) = nm.kinematics(u[i], pu[i], pv[i], pa[i]));
             let pass = m.residual(
                 st,
                 t,
@@ -767,12 +790,8 @@ impl<'m> Run<'m> {
                 return Ok(());
             }
             self.newton_correction();
-            for r in m.free.runs() {
-                let d = &self.residual[r.clone()];
-                for (k, u) in self.state.u[r].iter_mut().enumerate() {
-                    *u -= d[k];
-                }
-            }
+            let (d, u) = (&self.residual[..], &mut self.state.u[..]);
+            m.free.for_each(|i| u[i] -= d[i]);
         }
         Err(not_converged(t, m))
     }
@@ -786,15 +805,13 @@ impl<'m> Run<'m> {
         let lin = &m.linear;
         let nm = m.newmark;
         let t = self.begin_step();
-        let (prev, st) = (&self.previous, &mut self.state);
-        for r in m.free.runs() {
-            let (pu, pv, pa) = (&prev.u[r.clone()], &prev.v[r.clone()], &prev.a[r.clone()]);
-            let (u, v) = (&mut st.u[r.clone()], &mut st.v[r.clone()]);
-            for (k, a) in st.a[r].iter_mut().enumerate() {
-                u[k] = nm.predict(pu[k], pv[k], pa[k]);
-                (*a, v[k]) = nm.kinematics(u[k], pu[k], pv[k], pa[k]);
-            }
-        }
+        let (pu, pv, pa) = self.previous.slices();
+        let (u, v, a) = self.state.slices_mut();
+        m.free.for_each(|i| {
+            u[i] = nm.predict(pu[i], pv[i], pa[i]);
+            (a[i], v[i]) = nm.kinematics(u[i], pu[i], pv[i], pa[i]);
+        });
+        let st = &self.state;
         let pass = m.residual(
             st,
             t,
@@ -816,16 +833,14 @@ impl<'m> Run<'m> {
             self.remainder.prepare(lin, s, &m.fixed);
             self.newton_correction();
             self.remainder.record_update(&self.residual);
-            let st = &mut self.state;
-            for r in m.free.runs() {
-                let d = &self.residual[r.clone()];
-                let (u, v) = (&mut st.u[r.clone()], &mut st.v[r.clone()]);
-                for (k, a) in st.a[r].iter_mut().enumerate() {
-                    u[k] -= d[k];
-                    *a -= ca * d[k];
-                    v[k] -= cv * d[k];
-                }
-            }
+            let d = &self.residual[..];
+            let (u, v, a) = self.state.slices_mut();
+            m.free.for_each(|i| {
+                u[i] -= d[i];
+                a[i] -= ca * d[i];
+                v[i] -= cv * d[i];
+            });
+            let st = &self.state;
             self.residual.fill(0.0);
             slack = self.remainder.update(lin, s, &st.u, &mut self.residual);
             m.contact_remainder(
@@ -848,11 +863,20 @@ impl<'m> Run<'m> {
         self.state.time_s
     }
 
-    /// Largest |residual| at a free degree of freedom, N.
+    /// Largest |residual| at a free degree of freedom, N, or NaN if one is NaN (for
+    /// [`Self::converged`]): over the whole vector, since [`Model::residual`] zeroes the fixed
+    /// ones, as eight independent maxima, which vectorise.
     fn largest_free_residual(&self) -> f64 {
-        self.model.free.runs().fold(0.0f64, |w, r| {
-            self.residual[r].iter().fold(w, |w, x| w.max(x.abs()))
-        })
+        let larger = |w: f64, x: f64| if x > w || x.is_nan() { x } else { w };
+        let chunks = self.residual.chunks_exact(8);
+        let rest = chunks
+            .remainder()
+            .iter()
+            .fold(0.0, |w, x| larger(w, x.abs()));
+        let lanes = chunks.fold([0.0; 8], |w, c| {
+            std::array::from_fn(|k| larger(w[k], c[k].abs()))
+        });
+        lanes.into_iter().fold(rest, larger)
     }
 
     /// `true` when `worst_n` is within the tolerance; an error when it is not finite.

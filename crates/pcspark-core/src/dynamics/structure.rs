@@ -194,8 +194,11 @@ impl Structure {
     /// Bending forces `scale`·E·I·κ·∂κ/∂w for the transverse values `w(node, axis)`.
     fn add_bending_force(&self, w: impl Fn(usize, usize) -> f64, scale: f64, out: &mut [f64]) {
         for bend in &self.bends {
+            let [p, q, r] = bend.nodes;
             for axis in self.bend_axes() {
-                let m = scale * bend.weight * bend.curvature(bend.nodes.map(|n| w(n, axis)));
+                // Written out rather than `nodes.map(..)`, whose closure the compiler has been
+                // seen to leave out of line in the element pass.
+                let m = scale * bend.weight * bend.curvature([w(p, axis), w(q, axis), w(r, axis)]);
                 for k in 0..3 {
                     out[3 * bend.nodes[k] + axis] += m * bend.coef[k];
                 }
@@ -217,8 +220,9 @@ impl Structure {
     }
 
     /// out += `scale`·K·x element by element, K the tangent whose bar blocks are `blocks`
-    /// (fixed rows are not zeroed here). Cheaper than a sparse product: no index arrays.
-    /// The vector is given element-wise, `x(dof)` (e.g. u + β·v without a scratch vector).
+    /// (fixed rows are not zeroed here). The vector is given element-wise, `x(dof)`. The
+    /// straightforward evaluation that the linearised model's compact product over the free
+    /// degrees of freedom is tested against.
     pub fn add_tangent_product(
         &self,
         blocks: &[[[f64; 3]; 3]],
