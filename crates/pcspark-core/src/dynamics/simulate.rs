@@ -314,6 +314,7 @@ impl Model {
             Pass {
                 slack,
                 rotation: 0.0,
+                worst_n: 0.0,
             }
         } else {
             if self.one_pass {
@@ -321,7 +322,11 @@ impl Model {
             }
             let bars = &self.lag_bound.bars;
             let (slack, rotation) = s.add_dynamic_force(bars, &st.u, &st.v, beta, r_cat);
-            Pass { slack, rotation }
+            Pass {
+                slack,
+                rotation,
+                worst_n: 0.0,
+            }
         };
         for p in &self.pantographs {
             p.add_chain_force(&p.stiffness_n_m, &st.u, r);
@@ -331,12 +336,10 @@ impl Model {
         if let Some(aero) = &self.aero {
             aero.add_forces(Some(&st.v[..n_cat]), t_s, true, -1.0, &mut r[..n_cat]);
         }
-        for (ri, &f) in r.iter_mut().zip(&self.fixed) {
-            if f {
-                *ri = 0.0;
-            }
+        Pass {
+            worst_n: zero_fixed_rows(r, &self.fixed),
+            ..pass
         }
-        pass
     }
 }
 
@@ -446,6 +449,32 @@ struct Pass {
     slack: usize,
     /// max ρ of [`LagBound`] (0 with linear cables).
     rotation: f64,
+    /// Largest |residual| at a free degree of freedom, N (NaN if one is NaN).
+    worst_n: f64,
+}
+
+/// Zero the `fixed` rows of `r` and return the largest |r| of the others, N, or NaN if one is
+/// NaN (for [`Run::converged`]): one pass, as eight independent maxima, which vectorise.
+fn zero_fixed_rows(r: &mut [f64], fixed: &[bool]) -> f64 {
+    let larger = |w: f64, x: f64| if x > w || x.is_nan() { x } else { w };
+    let mut lanes = [0.0f64; 8];
+    let (mut rows, mut flags) = (r.chunks_exact_mut(8), fixed.chunks_exact(8));
+    for (c, f) in (&mut rows).zip(&mut flags) {
+        for k in 0..8 {
+            if f[k] {
+                c[k] = 0.0;
+            }
+            lanes[k] = larger(lanes[k], c[k].abs());
+        }
+    }
+    let rest = rows.into_remainder().iter_mut().zip(flags.remainder());
+    let rest = rest.fold(0.0, |w, (x, &f)| {
+        if f {
+            *x = 0.0;
+        }
+        larger(w, x.abs())
+    });
+    lanes.into_iter().fold(rest, larger)
 }
 
 /// Duration of a run of `config` at `speed_m_s`: until the trailing pantograph reaches the end.
@@ -785,7 +814,7 @@ impl<'m> Run<'m> {
                 &mut self.remainder,
             );
             self.rotation = pass.rotation;
-            if self.converged(t, self.largest_free_residual())? {
+            if self.converged(t, pass.worst_n)? {
                 self.accept(pass.slack, iteration);
                 return Ok(());
             }
@@ -822,7 +851,7 @@ impl<'m> Run<'m> {
         );
         self.rotation = pass.rotation;
         let mut slack = pass.slack;
-        let mut worst = self.largest_free_residual();
+        let mut worst = pass.worst_n;
         let s = &m.catenary.structure;
         let (ca, cv) = (nm.mass_coef(), nm.damping_coef());
         for iteration in 1..=m.config.simulation.max_iterations {
@@ -833,15 +862,17 @@ impl<'m> Run<'m> {
             self.remainder.prepare(lin, s, &m.fixed);
             self.newton_correction();
             self.remainder.record_update(&self.residual);
-            let d = &self.residual[..];
+            // The update leaves the residual zero for the remainder: taken from the free rows,
+            // and zero at the fixed ones (zero right-hand side, decoupled in K_eff).
+            let d = &mut self.residual[..];
             let (u, v, a) = self.state.slices_mut();
             m.free.for_each(|i| {
-                u[i] -= d[i];
-                a[i] -= ca * d[i];
-                v[i] -= cv * d[i];
+                let di = std::mem::take(&mut d[i]);
+                u[i] -= di;
+                a[i] -= ca * di;
+                v[i] -= cv * di;
             });
             let st = &self.state;
-            self.residual.fill(0.0);
             slack = self.remainder.update(lin, s, &st.u, &mut self.residual);
             m.contact_remainder(
                 &st.u,
@@ -861,22 +892,6 @@ impl<'m> Run<'m> {
         std::mem::swap(&mut self.previous, &mut self.state);
         self.state.time_s = self.previous.time_s + self.model.newmark.dt_s;
         self.state.time_s
-    }
-
-    /// Largest |residual| at a free degree of freedom, N, or NaN if one is NaN (for
-    /// [`Self::converged`]): over the whole vector, since [`Model::residual`] zeroes the fixed
-    /// ones, as eight independent maxima, which vectorise.
-    fn largest_free_residual(&self) -> f64 {
-        let larger = |w: f64, x: f64| if x > w || x.is_nan() { x } else { w };
-        let chunks = self.residual.chunks_exact(8);
-        let rest = chunks
-            .remainder()
-            .iter()
-            .fold(0.0, |w, x| larger(w, x.abs()));
-        let lanes = chunks.fold([0.0; 8], |w, c| {
-            std::array::from_fn(|k| larger(w[k], c[k].abs()))
-        });
-        lanes.into_iter().fold(rest, larger)
     }
 
     /// `true` when `worst_n` is within the tolerance; an error when it is not finite.
