@@ -147,11 +147,29 @@ impl FreeStiffness {
     }
 }
 
+/// How f_int(0) + K₀·x is evaluated.
+#[derive(Debug, Clone, PartialEq)]
+enum LinearForce {
+    /// Over the free degrees of freedom, when at most half of them are free (the vertical
+    /// plane: 18 % of the step before, 8 % after, per step 197 → 142 µs with the rest).
+    Free(FreeStiffness),
+    /// Element by element with the bars' tangent blocks, when most degrees of freedom are free
+    /// (3-D linearised cables): the blocks are less to stream per step than the diagonals of
+    /// the 3-D K₀, some twenty with many zeros (measured: the product 45 % slower as
+    /// [`FreeStiffness`]).
+    Elements {
+        /// f_int(0) per catenary degree of freedom, N.
+        static_force_n: Vec<f64>,
+        /// Tangent block of every bar at u = 0.
+        blocks: Vec<[[f64; 3]; 3]>,
+    },
+}
+
 /// The constant data of the linearised internal force.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Linearised {
-    /// f_int(0) + K₀·x over the free degrees of freedom.
-    stiffness: FreeStiffness,
+    /// f_int(0) + K₀·x.
+    force: LinearForce,
     droppers: Vec<DropperBasis>,
 }
 
@@ -176,7 +194,18 @@ impl Linearised {
             })
             .collect();
         Linearised {
-            stiffness: FreeStiffness::new(&s.fixed, &s.tangent_triplets(&zero), &static_force_n),
+            force: if 2 * s.fixed.iter().filter(|&&f| !f).count() <= s.dofs() {
+                LinearForce::Free(FreeStiffness::new(
+                    &s.fixed,
+                    &s.tangent_triplets(&zero),
+                    &static_force_n,
+                ))
+            } else {
+                LinearForce::Elements {
+                    static_force_n,
+                    blocks: blocks.to_vec(),
+                }
+            },
             droppers,
         }
     }
@@ -198,7 +227,18 @@ impl Linearised {
         rem: &mut Remainder,
         out: &mut [f64],
     ) -> usize {
-        self.stiffness.add(u, v, beta_s, &mut rem.scratch, out);
+        match &self.force {
+            LinearForce::Free(k) => k.add(u, v, beta_s, &mut rem.scratch, out),
+            LinearForce::Elements {
+                static_force_n,
+                blocks,
+            } => {
+                for (o, f) in out.iter_mut().zip(static_force_n) {
+                    *o += f;
+                }
+                s.add_tangent_product(blocks, |i| u[i] + beta_s * v[i], 1.0, out);
+            }
+        }
         let mut slack = 0;
         for (k, d) in self.droppers.iter().enumerate() {
             let (f, is_slack) = self.correction(s, d, u);
@@ -261,7 +301,13 @@ impl Remainder {
             slack: vec![false; n],
             terms: Vec::new(),
             applied: Vec::new(),
-            scratch: lin.stiffness.scratch(),
+            scratch: match &lin.force {
+                LinearForce::Free(k) => k.scratch(),
+                LinearForce::Elements { .. } => FreeScratch {
+                    x: Vec::new(),
+                    y: Vec::new(),
+                },
+            },
         }
     }
 
@@ -381,20 +427,20 @@ mod tests {
             let n = s.dofs();
             let zero = vec![0.0; n];
             let blocks = s.tangent_blocks(&zero);
-            let bars: Vec<usize> = catenary.droppers.iter().map(|d| d.bar).collect();
-            let lin = Linearised::new(s, &bars, &blocks);
+            let mut static_force_n = vec![0.0; n];
+            s.add_internal_force(&zero, &mut static_force_n);
+            let k = FreeStiffness::new(&s.fixed, &s.tangent_triplets(&zero), &static_force_n);
             let moving = |i: usize, x: f64| if s.fixed[i] { 0.0 } else { x };
             let u: Vec<f64> = (0..n)
                 .map(|i| moving(i, 0.02 * (0.37 * i as f64).sin()))
                 .collect();
             let v: Vec<f64> = (0..n).map(|i| moving(i, (0.91 * i as f64).cos())).collect();
             let beta_s = 2e-3;
-            let mut expected = vec![0.0; n];
-            s.add_internal_force(&zero, &mut expected);
+            let mut expected = static_force_n.clone();
             s.add_tangent_product(&blocks, |i| u[i] + beta_s * v[i], 1.0, &mut expected);
             let mut got = vec![0.0; n];
-            let mut scratch = lin.stiffness.scratch();
-            lin.stiffness.add(&u, &v, beta_s, &mut scratch, &mut got);
+            let mut scratch = k.scratch();
+            k.add(&u, &v, beta_s, &mut scratch, &mut got);
             let scale = expected.iter().fold(0.0f64, |w, f| w.max(f.abs()));
             assert!(scale > 1.0, "a test load that moves the wires: {scale} N");
             for i in 0..n {

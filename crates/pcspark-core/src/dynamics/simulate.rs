@@ -829,16 +829,21 @@ impl<'m> Run<'m> {
     /// then updates whose residual is the droppers' and the contact's remainder only. With
     /// linear cables the remainder is the whole residual; with exact cables their change over
     /// the update (second order in the wires' dynamic slopes) enters the next step's residual.
+    ///
+    /// The updates need only the increments, so the step starts in place: the predictor
+    /// overwrites the state (half the memory traffic of writing a second copy; the previous
+    /// state is kept only by [`Self::step_full`]).
     fn step_one_pass(&mut self) -> Result<()> {
         let m = self.model;
         let lin = &m.linear;
         let nm = m.newmark;
-        let t = self.begin_step();
-        let (pu, pv, pa) = self.previous.slices();
+        self.state.time_s += nm.dt_s;
+        let t = self.state.time_s;
         let (u, v, a) = self.state.slices_mut();
         m.free.for_each(|i| {
-            u[i] = nm.predict(pu[i], pv[i], pa[i]);
-            (a[i], v[i]) = nm.kinematics(u[i], pu[i], pv[i], pa[i]);
+            let (un, vn, an) = (u[i], v[i], a[i]);
+            u[i] = nm.predict(un, vn, an);
+            (a[i], v[i]) = nm.kinematics(u[i], un, vn, an);
         });
         let st = &self.state;
         let pass = m.residual(

@@ -220,9 +220,9 @@ impl Structure {
     }
 
     /// out += `scale`·K·x element by element, K the tangent whose bar blocks are `blocks`
-    /// (fixed rows are not zeroed here). The vector is given element-wise, `x(dof)`. The
-    /// straightforward evaluation that the linearised model's compact product over the free
-    /// degrees of freedom is tested against.
+    /// (fixed rows are not zeroed here). Cheaper than a sparse product when nearly all degrees
+    /// of freedom are free: no index arrays. The vector is given element-wise, `x(dof)` (e.g.
+    /// u + β·v without a scratch vector).
     pub fn add_tangent_product(
         &self,
         blocks: &[[[f64; 3]; 3]],
