@@ -10,6 +10,7 @@
 //! and [`en50318`] (statistics), [`wind_config`] and [`aero`] (wind on the wires, issue 7).
 
 pub mod aero;
+mod band;
 pub mod catenary;
 pub mod config;
 pub mod contact;

@@ -16,6 +16,7 @@
 //!
 //! Sizes and times measured on the EN 50318 K_eff, and what was tried and lost: see [`Cholesky`].
 
+use super::band::{Band, Unfused, dot};
 use crate::error::{Error, Result};
 use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
 
@@ -120,8 +121,10 @@ pub struct Cholesky {
     /// Diagonal D of L = L̃·D (`values` holds the unit lower triangle L̃) and 1/D².
     diag: Vec<f64>,
     inv_pivot: Vec<f64>,
-    /// The intermediate vector of the two passes.
-    work: Vec<f64>,
+    /// The two passes: L̃ (forward), and L̃ᵀ in reversed numbering (row m−1−c holds column c
+    /// of L̃ from the bottom up), so that the backward pass is a forward substitution too.
+    forward: Band,
+    backward: Band,
 }
 
 impl Cholesky {
@@ -139,15 +142,7 @@ impl Cholesky {
         start.push(0usize);
         for (k, &f) in first.iter().enumerate() {
             let len = start[k] + k - f as usize;
-            if len > MAX_ENVELOPE {
-                return Err(Error::Config {
-                    path: "assembly".into(),
-                    message: format!(
-                        "the Cholesky envelope of this {n}×{n} matrix exceeds {MAX_ENVELOPE} \
-                         entries (the matrix has no narrow profile)"
-                    ),
-                });
-            }
+            check_envelope(len, n)?;
             start.push(len);
         }
         let decoupled: Vec<u32> = (0..n as u32)
@@ -165,7 +160,8 @@ impl Cholesky {
             start,
             diag: vec![0.0; m],
             inv_pivot: vec![0.0; m],
-            work: vec![0.0; m],
+            forward: Band::new(&[], |_, _| 0.0)?,
+            backward: Band::new(&[], |_, _| 0.0)?,
         };
         chol.refactor(a)?;
         Ok(chol)
@@ -233,16 +229,43 @@ impl Cholesky {
                 let fj = self.first[j] as usize;
                 let lo = fi.max(fj);
                 let row_j = &done[self.start[j]..self.start[j + 1]];
-                let s = row_i[j - fi] - dot(&row_i[lo - fi..j - fi], &row_j[lo - fj..]);
+                let s = row_i[j - fi] - dot::<Unfused>(&row_i[lo - fi..j - fi], &row_j[lo - fj..]);
                 row_i[j - fi] = s / self.diag[j];
             }
-            let d = self.diag[i] - dot(row_i, row_i);
+            let d = self.diag[i] - dot::<Unfused>(row_i, row_i);
             if !(d > 0.0 && d.is_finite()) {
                 return Err(not_spd(self.order[i] as usize, d));
             }
             self.diag[i] = d.sqrt();
         }
         self.split_diagonal();
+        self.passes()
+    }
+
+    /// The two passes' [`Band`]s of L̃ and L̃ᵀ. Column c of L̃ spans rows c+1..=last(c), the
+    /// last row whose envelope reaches c.
+    fn passes(&mut self) -> Result<()> {
+        let m = self.order.len();
+        let (first, start, values) = (&self.first, &self.start, &self.values);
+        let entry = |i: usize, c: usize| {
+            let fi = first[i] as usize;
+            if fi <= c {
+                values[start[i] + c - fi]
+            } else {
+                0.0
+            }
+        };
+        self.forward = Band::new(first, entry)?;
+        let mut last: Vec<usize> = (0..m).collect();
+        for i in 0..m {
+            for l in &mut last[first[i] as usize..i] {
+                *l = i;
+            }
+        }
+        let back_first: Vec<u32> = (0..m)
+            .map(|kb| (kb - (last[m - 1 - kb] - (m - 1 - kb))) as u32)
+            .collect();
+        self.backward = Band::new(&back_first, |kb, jb| entry(m - 1 - jb, m - 1 - kb))?;
         Ok(())
     }
 
@@ -262,63 +285,32 @@ impl Cholesky {
 
     /// Solve A·x = b in place: L̃·w = b (forward), z = D⁻²·w, L̃ᵀ·x = z (backward).
     ///
-    /// A banded solve is a chain: each unknown waits for the previous one. So the chain carries
-    /// one multiply-subtract per row (the unit diagonal of L̃ takes the division off it; in the
-    /// forward pass the last two terms of each row are kept in registers) and the rest of each
-    /// row is a vectorised dot product or axpy beside the chain. The backward pass takes the
-    /// rows by pairs: every row updates about the same dozen entries of the work vector as the
-    /// previous one, and a load that waits for the previous row's store is the pass's limit, so
-    /// one sweep for two rows halves those waits (solve ratio 1.54 → 1.85 on the 2002 3-D K_eff).
+    /// A banded solve is a chain: each unknown waits for the previous ones. So each pass keeps
+    /// the [`NEAR`] newest unknowns in registers (every row of the envelope is padded to hold at
+    /// least [`NEAR`] entries): the chain from one row to the next is a single multiply-add,
+    /// and the rest of the row (a dot product or an axpy on the work vector, over unknowns
+    /// settled at least [`NEAR`] rows earlier) runs beside it. On x86-64 CPUs with AVX2 and FMA
+    /// the multiply-adds are fused, which halves the chain's latency again; the results then
+    /// differ from the unfused ones in the last bits (they are bit-identical on one kind of CPU,
+    /// whatever the thread count).
     pub fn solve_in_place(&mut self, b: &mut [f64]) {
         assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
         for (&i, &inv) in self.decoupled.iter().zip(&self.decoupled_inv) {
             b[i as usize] *= inv;
         }
-        let y = &mut self.work;
-        let values = &self.values[..];
-        let (mut w1, mut w2) = (0.0, 0.0); // w[k-1], w[k-2]
-        let mut end = 0;
-        for (k, (&f, &i)) in self.first.iter().zip(&self.order).enumerate() {
-            let f = f as usize;
-            let row = &values[end..end + k - f];
-            end += k - f;
-            let bk = b[i as usize];
-            let wk = match row.len() {
-                0 => bk,
-                1 => bk - row[0] * w1,
-                len => {
-                    let far = bk - dot(&row[..len - 2], &y[f..k - 2]);
-                    far - row[len - 2] * w2 - row[len - 1] * w1
-                }
-            };
-            y[k] = wk;
-            (w2, w1) = (w1, wk);
+        let m = self.order.len();
+        let y = self.forward.unknowns();
+        for (yk, &i) in y.iter_mut().zip(&self.order) {
+            *yk = b[i as usize];
         }
-        for (yk, &inv) in y.iter_mut().zip(&self.inv_pivot) {
-            *yk *= inv;
+        self.forward.substitute();
+        let (y, z) = (self.forward.unknowns(), self.backward.unknowns());
+        for (k, zk) in z.iter_mut().enumerate() {
+            *zk = y[m - 1 - k] * self.inv_pivot[m - 1 - k];
         }
-        // Rows by pairs (hi, lo = hi − 1): one sweep of the work vector for both.
-        let mut k = y.len();
-        while k >= 2 {
-            let (hi, lo) = (k - 1, k - 2);
-            let (fh, fl) = (self.first[hi] as usize, self.first[lo] as usize);
-            let (len_h, len_l) = (hi - fh, lo - fl);
-            let row_l = &values[end - len_h - len_l..end - len_h];
-            let row_h = &values[end - len_h..end];
-            end -= len_h + len_l;
-            let xh = y[hi];
-            let xl = y[lo] - row_h[len_h - 1] * xh;
-            b[self.order[hi] as usize] = xh;
-            b[self.order[lo] as usize] = xl;
-            axpy2(
-                (-xh, &row_h[..len_h - 1], fh),
-                (-xl, row_l, fl),
-                &mut y[..lo],
-            );
-            k -= 2;
-        }
-        if k == 1 {
-            b[self.order[0] as usize] = y[0];
+        self.backward.substitute();
+        for (&i, &x) in self.order.iter().rev().zip(self.backward.unknowns().iter()) {
+            b[i as usize] = x;
         }
     }
 
@@ -348,51 +340,26 @@ impl std::fmt::Debug for Cholesky {
     }
 }
 
+/// An envelope of `len` entries for an `n × n` matrix within [`MAX_ENVELOPE`].
+fn check_envelope(len: usize, n: usize) -> Result<()> {
+    if len > MAX_ENVELOPE {
+        return Err(Error::Config {
+            path: "assembly".into(),
+            message: format!(
+                "the Cholesky envelope of this {n}×{n} matrix exceeds {MAX_ENVELOPE} entries \
+                 (the matrix has no narrow profile)"
+            ),
+        });
+    }
+    Ok(())
+}
+
 fn not_spd(dof: usize, pivot: f64) -> Error {
     Error::Diverged {
         time_s: 0.0,
         reason: format!(
             "matrix is not positive definite: pivot {pivot:e} at degree of freedom {dof}"
         ),
-    }
-}
-
-/// a·b, with four partial sums (a fixed order: deterministic, and vectorisable).
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    let mut acc = [0.0f64; 4];
-    for (x, y) in ca.zip(cb) {
-        for l in 0..4 {
-            acc[l] += x[l] * y[l];
-        }
-    }
-    let mut s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
-    for (x, y) in ra.iter().zip(rb) {
-        s += x * y;
-    }
-    s
-}
-
-/// y += a·x.
-#[inline]
-fn axpy(a: f64, x: &[f64], y: &mut [f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += a * xi;
-    }
-}
-
-/// y[f..] += a·x for two (a, x, f) at once, both x ending at the end of y.
-#[inline]
-fn axpy2(p: (f64, &[f64], usize), q: (f64, &[f64], usize), y: &mut [f64]) {
-    let ((a, x, fa), (b, z, fb)) = if p.2 <= q.2 { (p, q) } else { (q, p) };
-    let (x_only, x_both) = x.split_at(fb - fa);
-    axpy(a, x_only, &mut y[fa..fb]);
-    for ((yj, u), v) in y[fb..].iter_mut().zip(x_both).zip(z) {
-        *yj += a * u + b * v;
     }
 }
 
@@ -520,7 +487,7 @@ fn envelope_first(g: &Adjacency, order: &[u32], position: &[u32]) -> Vec<u32> {
             g.of_node(i as usize)
                 .iter()
                 .map(|&w| position[w as usize])
-                .fold(k.saturating_sub(2) as u32, u32::min)
+                .fold(k as u32, u32::min)
         })
         .collect()
 }

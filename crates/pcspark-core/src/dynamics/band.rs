@@ -1,0 +1,236 @@
+//! A unit lower triangle stored for fast forward substitution (the two passes of every K_eff
+//! solve, issue 9): a band of fixed width W (row k holds columns k−W..k−1, zero-padded, so
+//! that every row is the same straight-line code) and, apart, the few rows' entries further
+//! left (the spill).
+//!
+//! A substitution is a chain (each unknown waits for the previous ones), and on a catenary's
+//! rows of ≈ 10 entries the chain's latency and the instructions per row are the limit, not
+//! the memory stream. So the [`NEAR`] newest unknowns stay in registers: one row waits for the
+//! previous one by a single multiply-add, and the rest of the row (a dot product of fixed
+//! length with unknowns settled at least [`NEAR`] rows earlier) runs beside the chain. On
+//! x86-64 CPUs with AVX2 and FMA the multiply-adds are fused (one rounding each, and half the
+//! chain's latency); results are bit-identical on one kind of CPU whatever the thread count,
+//! and differ in the last bits between the fused and the unfused kernel.
+
+use crate::error::{Error, Result};
+
+/// Newest unknowns kept in registers: the far part of a row must be computed while the chain
+/// runs through these rows, and its loads must not wait for the last rows' stores.
+const NEAR: usize = 8;
+
+/// Multiply-adds of the chain after the far part joins it.
+const LATE: usize = 3;
+
+/// Band widths the kernel is compiled for: [`NEAR`] plus whole groups of four.
+const WIDTHS: [usize; 4] = [NEAR, NEAR + 4, NEAR + 8, NEAR + 12];
+
+/// Cost of a spill row (its extra dot product and the branches into it) in band entries, and
+/// of a row's fixed work, for the choice of the width.
+const SPILL_COST: usize = 40;
+const ROW_COST: usize = 8;
+
+/// Largest number of stored entries (8 bytes each) accepted for one triangle.
+pub const MAX_ENTRIES: usize = 200_000_000;
+
+/// A unit lower triangular matrix L (diagonal implied) for y ← L⁻¹·y.
+#[derive(Clone)]
+pub struct Band {
+    width: usize,
+    /// Row k of the band is `values[k·W..(k+1)·W]`, entry d at column k − W + d.
+    values: Vec<f64>,
+    /// Rows with entries left of the band, ascending, and the first such column of each.
+    spill_rows: Vec<u32>,
+    spill_first: Vec<u32>,
+    /// Entries of spill row s: `spill_values[spill_start[s]..spill_start[s + 1]]`.
+    spill_start: Vec<usize>,
+    spill_values: Vec<f64>,
+    /// W zeros (the columns left of the first row), then the m unknowns.
+    work: Vec<f64>,
+    fused: bool,
+}
+
+impl Band {
+    /// The triangle of `first.len()` rows whose row k spans columns `first[k]..k` with entries
+    /// `entry(k, j)`.
+    pub fn new(first: &[u32], entry: impl Fn(usize, usize) -> f64) -> Result<Band> {
+        let m = first.len();
+        let len = |k: usize| k - first[k] as usize;
+        let width = WIDTHS
+            .into_iter()
+            .min_by_key(|&w| {
+                let spill = (0..m).filter(|&k| len(k) > w).count();
+                m * (w + ROW_COST) + spill * SPILL_COST
+            })
+            .unwrap_or(NEAR);
+        check_size(m.saturating_mul(width), m)?;
+        let mut values = vec![0.0; m * width];
+        for (k, row) in values.chunks_exact_mut(width).enumerate() {
+            for j in (first[k] as usize).max(k.saturating_sub(width))..k {
+                row[j + width - k] = entry(k, j);
+            }
+        }
+        let mut band = Band {
+            width,
+            values,
+            spill_rows: Vec::new(),
+            spill_first: Vec::new(),
+            spill_start: vec![0],
+            spill_values: Vec::new(),
+            work: vec![0.0; m + width],
+            fused: fused_available(),
+        };
+        for k in (0..m).filter(|&k| len(k) > width) {
+            let f = first[k] as usize;
+            check_size(band.spill_values.len() + k - width - f, m)?;
+            band.spill_rows.push(k as u32);
+            band.spill_first.push(f as u32);
+            band.spill_values
+                .extend((f..k - width).map(|j| entry(k, j)));
+            band.spill_start.push(band.spill_values.len());
+        }
+        Ok(band)
+    }
+
+    /// The unknowns y (right-hand side before [`Self::substitute`], solution after).
+    pub fn unknowns(&mut self) -> &mut [f64] {
+        &mut self.work[self.width..]
+    }
+
+    /// y ← L⁻¹·y in place.
+    pub fn substitute(&mut self) {
+        #[cfg(target_arch = "x86_64")]
+        if self.fused {
+            // SAFETY: `fused` is true only where the CPU reports AVX2 and FMA.
+            unsafe { self.substitute_fma() };
+            return;
+        }
+        self.substitute_with::<Unfused>();
+    }
+
+    /// [`Self::substitute_with`] with fused multiply-adds and 256-bit vectors.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2 and FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn substitute_fma(&mut self) {
+        self.substitute_with::<Fused>();
+    }
+
+    #[inline(always)]
+    fn substitute_with<S: SubMul>(&mut self) {
+        match self.width {
+            w if w == WIDTHS[0] => self.kernel::<S, { WIDTHS[0] }>(),
+            w if w == WIDTHS[1] => self.kernel::<S, { WIDTHS[1] }>(),
+            w if w == WIDTHS[2] => self.kernel::<S, { WIDTHS[2] }>(),
+            _ => self.kernel::<S, { WIDTHS[3] }>(),
+        }
+    }
+
+    /// The substitution for band width W.
+    #[inline(always)]
+    fn kernel<S: SubMul, const W: usize>(&mut self) {
+        let y = &mut self.work[..];
+        let mut win = [0.0f64; NEAR]; // the unknowns of columns k − NEAR..k
+        let mut spill = 0;
+        let mut next = self.spill_rows.first().map_or(usize::MAX, |&r| r as usize);
+        for (k, row) in self.values.chunks_exact(W).enumerate() {
+            let (far, near) = row.split_at(W - NEAR);
+            let mut rest = dot::<S>(far, &y[k..k + W - NEAR]);
+            if k == next {
+                let f = self.spill_first[spill] as usize;
+                let entries =
+                    &self.spill_values[self.spill_start[spill]..self.spill_start[spill + 1]];
+                rest += dot::<S>(entries, &y[f + W..k]);
+                spill += 1;
+                next = self
+                    .spill_rows
+                    .get(spill)
+                    .map_or(usize::MAX, |&r| r as usize);
+            }
+            let mut t = y[k + W];
+            for d in 0..NEAR - LATE {
+                t = S::sub_mul(t, near[d], win[d]);
+            }
+            t -= rest;
+            for d in NEAR - LATE..NEAR {
+                t = S::sub_mul(t, near[d], win[d]);
+            }
+            y[k + W] = t;
+            win = std::array::from_fn(|d| if d + 1 < NEAR { win[d + 1] } else { t });
+        }
+    }
+}
+
+fn check_size(entries: usize, m: usize) -> Result<()> {
+    if entries > MAX_ENTRIES {
+        return Err(Error::Config {
+            path: "assembly".into(),
+            message: format!(
+                "the Cholesky factor of this {m}-row matrix needs more than {MAX_ENTRIES} \
+                 entries (the matrix has no narrow profile)"
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// t − a·b, fused into one rounding or not.
+pub trait SubMul {
+    fn sub_mul(t: f64, a: f64, b: f64) -> f64;
+}
+
+/// A multiplication then a subtraction (two roundings).
+pub struct Unfused;
+
+impl SubMul for Unfused {
+    #[inline(always)]
+    fn sub_mul(t: f64, a: f64, b: f64) -> f64 {
+        t - a * b
+    }
+}
+
+/// One fused multiply-add (one rounding); only inside `#[target_feature(enable = "fma")]`
+/// code, where it is one instruction.
+#[cfg(target_arch = "x86_64")]
+struct Fused;
+
+#[cfg(target_arch = "x86_64")]
+impl SubMul for Fused {
+    #[inline(always)]
+    fn sub_mul(t: f64, a: f64, b: f64) -> f64 {
+        (-a).mul_add(b, t)
+    }
+}
+
+/// Whether this CPU runs the fused kernel.
+fn fused_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// a·b with four partial sums (a fixed order: deterministic, and vectorisable).
+#[inline(always)]
+pub fn dot<S: SubMul>(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    let mut acc = [0.0f64; 4];
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] = S::sub_mul(acc[l], -x[l], y[l]);
+        }
+    }
+    let mut s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        s = S::sub_mul(s, -x, *y);
+    }
+    s
+}
