@@ -234,3 +234,46 @@ pub fn dot<S: SubMul>(a: &[f64], b: &[f64]) -> f64 {
     }
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Plain row-by-row forward substitution (the reference).
+    fn reference(first: &[u32], entry: impl Fn(usize, usize) -> f64, b: &[f64]) -> Vec<f64> {
+        let mut y = b.to_vec();
+        for k in 0..y.len() {
+            let s: f64 = (first[k] as usize..k).map(|j| entry(k, j) * y[j]).sum();
+            y[k] -= s;
+        }
+        y
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// Both kernels (unfused, and fused where the CPU has FMA) agree with the reference on
+        /// triangles of every width class, spill rows included.
+        #[test]
+        fn substitution_agrees_with_the_row_by_row_reference(
+            lens in prop::collection::vec(0usize..30, 0..80),
+            seed in 0u64..1000,
+        ) {
+            let first: Vec<u32> = lens.iter().enumerate().map(|(k, &l)| k.saturating_sub(l) as u32).collect();
+            // Entries small enough that L stays well conditioned.
+            let entry = |k: usize, j: usize| (((k * 31 + j * 17) as u64 + seed) as f64).sin() * 0.3 / (1.0 + (k - j) as f64);
+            let b: Vec<f64> = (0..first.len()).map(|i| ((i as u64 * 7 + seed) as f64).cos()).collect();
+            let want = reference(&first, entry, &b);
+            let scale = want.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            let mut band = Band::new(&first, entry).unwrap();
+            for fused in [false, band.fused] {
+                band.fused = fused;
+                band.unknowns().copy_from_slice(&b);
+                band.substitute();
+                for (got, want) in band.unknowns().iter().zip(&want) {
+                    prop_assert!((got - want).abs() <= 1e-12 * scale, "{got} vs {want} (fused {fused})");
+                }
+            }
+        }
+    }
+}

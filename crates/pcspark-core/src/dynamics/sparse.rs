@@ -9,10 +9,10 @@
 //!   catenary is quasi-1-D (two wires, droppers every few metres), so RCM gives a narrow profile.
 //! - **Layout**: the factor L is kept in *envelope* (skyline) form: row k stores
 //!   L[k, first(k)..k] contiguously, no row index at all. Cholesky fills nothing outside the
-//!   envelope of A, so L is computed in place there (a bordered, row-by-row LLᵀ). Both passes
-//!   stream the rows contiguously: the forward pass as dot products, the backward one as axpys
-//!   over the same rows in reverse; the permutation is folded into the first and last pass and
-//!   nothing is allocated per call.
+//!   envelope of A, so L is computed in place there (a bordered, row-by-row LLᵀ).
+//! - **Passes**: L̃ and L̃ᵀ (in reversed numbering, so that the backward pass is a forward
+//!   substitution too) are copied into fixed-width [`Band`]s, whose kernel keeps the newest
+//!   unknowns in registers; nothing is allocated per call.
 //!
 //! Sizes and times measured on the EN 50318 K_eff, and what was tried and lost: see [`Cholesky`].
 
@@ -88,14 +88,20 @@ const MAX_ENVELOPE: usize = 200_000_000;
 /// Measured (bench `solve`, which prints these; the machine shared, so ratios are medians of
 /// interleaved batches against faer's simplicial AMD solve, the solver used before):
 ///
-/// | K_eff | coupled DOFs | nnz(L) faer AMD | faer, RCM order | envelope (+ diagonal) | solve ratio |
-/// |---|---|---|---|---|---|
-/// | 2002 3-D | 14 620 of 14 648 | 164 724 | 160 167 | 147 043 | 1.8–1.85 |
-/// | 2018 3-D | 26 361 of 26 409 | 297 429 | 289 725 | 265 382 | 1.7–1.8 |
-/// | 2002 vertical plane | 4 880 of 14 648 | 33 913 | 34 195 | 19 745 | 2.15 |
+/// | K_eff | coupled DOFs | nnz(L) faer AMD | faer, RCM order | envelope (+ diagonal) | solve ratio, envelope passes | band passes (round 3) |
+/// |---|---|---|---|---|---|---|
+/// | 2002 3-D | 14 620 of 14 648 | 164 724 | 160 167 | 147 043 | 1.8–1.85 | 2.0–2.1 |
+/// | 2018 3-D | 26 361 of 26 409 | 297 429 | 289 725 | 265 382 | 1.7–1.8 | 1.9 |
+/// | 2002 vertical plane | 4 880 of 14 648 | 33 913 | 34 195 | 19 745 | 2.15 | 2.8–3.5 |
 ///
 /// The envelope holds fewer entries than AMD's pattern and needs no row index (8 bytes an
-/// entry against 16), so the 2002 3-D factor fits a 2 MB L2 cache. Tried and lost: two
+/// entry against 16). The band passes (issue 9, round 3: [`Band`], widths 12 for 3-D and 8 for
+/// the vertical plane) replaced the envelope passes below. Tried and lost in round 3: blocks
+/// of 12 rows solved as w_q = L_qq⁻¹·(b_q − M_q·w_{q−1}) with dense blocks (two short
+/// dependency chains per 12 rows, but 24 stored entries a row: ratio 1.15, memory-bound; 1.6
+/// with the blocks rounded to f32); the band in f32 (no gain beyond noise, so not worth the
+/// rounding); a band with 2, 4 or 6 register rows (8 won on 3-D); the row-envelope passes
+/// below. Tried and lost before (envelope passes): two
 /// interleaved chains A/B cut at an RCM level (the second chain's profile grows, ratio 1.3);
 /// a second, column-wise copy of L̃ so that the backward pass is dot products as well (2.4 on
 /// the vertical plane but 1.35 on 3-D, where the two copies overflow L2); a uniform band of
@@ -283,16 +289,9 @@ impl Cholesky {
         }
     }
 
-    /// Solve A·x = b in place: L̃·w = b (forward), z = D⁻²·w, L̃ᵀ·x = z (backward).
-    ///
-    /// A banded solve is a chain: each unknown waits for the previous ones. So each pass keeps
-    /// the [`NEAR`] newest unknowns in registers (every row of the envelope is padded to hold at
-    /// least [`NEAR`] entries): the chain from one row to the next is a single multiply-add,
-    /// and the rest of the row (a dot product or an axpy on the work vector, over unknowns
-    /// settled at least [`NEAR`] rows earlier) runs beside it. On x86-64 CPUs with AVX2 and FMA
-    /// the multiply-adds are fused, which halves the chain's latency again; the results then
-    /// differ from the unfused ones in the last bits (they are bit-identical on one kind of CPU,
-    /// whatever the thread count).
+    /// Solve A·x = b in place: L̃·w = b (forward), z = D⁻²·w, L̃ᵀ·x = z (backward), both
+    /// passes by [`Band::substitute`] (see there for the kernel and for the fused
+    /// multiply-adds' effect on the last bits).
     pub fn solve_in_place(&mut self, b: &mut [f64]) {
         assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
         for (&i, &inv) in self.decoupled.iter().zip(&self.decoupled_inv) {
