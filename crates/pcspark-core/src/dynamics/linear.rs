@@ -22,6 +22,7 @@
 
 use super::contact::SlackDropper;
 use super::element::BarState;
+use super::integrator::State;
 use super::structure::Structure;
 
 /// One dropper's linearisation at the static state.
@@ -54,7 +55,9 @@ struct DropperBasis {
 struct FreeStiffness {
     /// The free degree of freedom of each row.
     rows: Vec<u32>,
-    /// f_int(0) of each row, N.
+    /// Lumped mass of each row, kg.
+    mass_kg: Vec<f64>,
+    /// f_int(0) − f_ext of each row (the static out-of-balance force, about zero), N.
     static_force_n: Vec<f64>,
     /// (offset o, K₀[k][k + o] for every row k, N/m).
     diagonals: Vec<(isize, Vec<f64>)>,
@@ -70,9 +73,10 @@ struct FreeScratch {
 }
 
 impl FreeStiffness {
-    /// From the triplets of K₀ (fixed degrees of freedom left out; duplicates are summed) and
-    /// f_int(0) of every degree of freedom.
-    fn new(fixed: &[bool], k0: &[(usize, usize, f64)], static_force_n: &[f64]) -> Self {
+    /// From the triplets of K₀ (fixed degrees of freedom left out; duplicates are summed), the
+    /// nodal masses and f_int(0) − f_ext of every degree of freedom of `s`.
+    fn new(s: &Structure, k0: &[(usize, usize, f64)], static_force_n: &[f64]) -> Self {
+        let fixed = &s.fixed;
         let rows: Vec<usize> = (0..fixed.len()).filter(|&i| !fixed[i]).collect();
         let n = rows.len();
         let mut row_of = vec![usize::MAX; fixed.len()];
@@ -104,6 +108,7 @@ impl FreeStiffness {
             }
         }
         FreeStiffness {
+            mass_kg: rows.iter().map(|&i| s.mass_kg[i / 3]).collect(),
             static_force_n: rows.iter().map(|&i| static_force_n[i]).collect(),
             rows: rows.iter().map(|&i| i as u32).collect(),
             diagonals,
@@ -120,14 +125,21 @@ impl FreeStiffness {
         }
     }
 
-    /// out += f_int(0) + K₀·(u + β·v) at the free rows.
-    fn add(&self, u: &[f64], v: &[f64], beta_s: f64, scratch: &mut FreeScratch, out: &mut [f64]) {
+    /// out = M·(a + α·v) − f_ext + f_int(0) + K₀·(u + β·v) at the free rows ([`Inertia`] in
+    /// the same pass, from the compact masses).
+    fn set(&self, st: &State, damping: Damping, scratch: &mut FreeScratch, out: &mut [f64]) {
         let FreeScratch { x, y } = scratch;
-        for (x, &i) in x.iter_mut().zip(&self.rows) {
+        let (u, v, a) = (&st.u[..], &st.v[..], &st.a[..]);
+        let rows = self
+            .rows
+            .iter()
+            .zip(&self.mass_kg)
+            .zip(&self.static_force_n);
+        for ((xk, yk), ((&i, &m), &f0)) in x.iter_mut().zip(y.iter_mut()).zip(rows) {
             let i = i as usize;
-            *x = u[i] + beta_s * v[i];
+            *xk = u[i] + damping.beta_s * v[i];
+            *yk = m * (a[i] + damping.alpha_1_s * v[i]) + f0;
         }
-        y.copy_from_slice(&self.static_force_n);
         let n = self.rows.len() as isize;
         for (offset, d) in &self.diagonals {
             // The rows k with 0 ≤ k + offset < n.
@@ -141,13 +153,41 @@ impl FreeStiffness {
         for &(k, c, v) in &self.scattered {
             y[k as usize] += v * x[c as usize];
         }
-        for (&i, yk) in self.rows.iter().zip(y.iter()) {
-            out[i as usize] += yk;
+        for (&i, &yk) in self.rows.iter().zip(y.iter()) {
+            out[i as usize] = yk;
         }
     }
 }
 
-/// How f_int(0) + K₀·x is evaluated.
+/// Rayleigh damping C = α·M + β·K₀.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Damping {
+    /// α, 1/s.
+    pub alpha_1_s: f64,
+    /// β, s.
+    pub beta_s: f64,
+}
+
+/// The catenary's inertia, mass-proportional damping and constant load: the residual's
+/// M·(a + α·v) − f_ext.
+#[derive(Debug, Clone, Copy)]
+pub struct Inertia<'a> {
+    /// Lumped mass per degree of freedom, kg.
+    pub mass_kg: &'a [f64],
+    /// Constant external load per degree of freedom, N.
+    pub load_n: &'a [f64],
+}
+
+impl Inertia<'_> {
+    /// out = M·(a + α·v) − f_ext at every degree of freedom of `out`.
+    pub fn set(&self, st: &State, alpha_1_s: f64, out: &mut [f64]) {
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = self.mass_kg[i] * (st.a[i] + alpha_1_s * st.v[i]) - self.load_n[i];
+        }
+    }
+}
+
+/// How M·(a + α·v) − f_ext + f_int(0) + K₀·x is evaluated.
 #[derive(Debug, Clone, PartialEq)]
 enum LinearForce {
     /// Over the free degrees of freedom, when at most half of them are free (the vertical
@@ -195,10 +235,15 @@ impl Linearised {
             .collect();
         Linearised {
             force: if 2 * s.fixed.iter().filter(|&&f| !f).count() <= s.dofs() {
+                let out_of_balance: Vec<f64> = static_force_n
+                    .iter()
+                    .zip(&s.load_n)
+                    .map(|(f, l)| f - l)
+                    .collect();
                 LinearForce::Free(FreeStiffness::new(
-                    &s.fixed,
+                    s,
                     &s.tangent_triplets(&zero),
-                    &static_force_n,
+                    &out_of_balance,
                 ))
             } else {
                 LinearForce::Elements {
@@ -215,27 +260,31 @@ impl Linearised {
         self.droppers.len()
     }
 
-    /// out += f_int(0) + K₀·(u + β·v) + Σ N_d(u) for the catenary at its free degrees of
-    /// freedom (the fixed rows are left to be zeroed); each N_d and slack state is stored in
-    /// `rem` for [`Remainder::update`]. Returns the number of slack droppers.
-    pub fn add_forces(
+    /// out = M·(a + α·v) − f_ext + f_int(0) + K₀·(u + β·v) + Σ N_d(u) for the catenary at
+    /// its free degrees of freedom (the fixed rows are left to be zeroed); each N_d and slack
+    /// state is stored in `rem` for [`Remainder::update`]. Returns the number of slack
+    /// droppers.
+    pub fn set_forces(
         &self,
         s: &Structure,
-        u: &[f64],
-        v: &[f64],
-        beta_s: f64,
+        inertia: Inertia,
+        st: &State,
+        damping: Damping,
         rem: &mut Remainder,
         out: &mut [f64],
     ) -> usize {
+        let u = &st.u[..];
         match &self.force {
-            LinearForce::Free(k) => k.add(u, v, beta_s, &mut rem.scratch, out),
+            LinearForce::Free(k) => k.set(st, damping, &mut rem.scratch, out),
             LinearForce::Elements {
                 static_force_n,
                 blocks,
             } => {
+                inertia.set(st, damping.alpha_1_s, out);
                 for (o, f) in out.iter_mut().zip(static_force_n) {
                     *o += f;
                 }
+                let (v, beta_s) = (&st.v, damping.beta_s);
                 s.add_tangent_product(blocks, |i| u[i] + beta_s * v[i], 1.0, out);
             }
         }
@@ -407,12 +456,12 @@ mod tests {
     use crate::dynamics::Config;
     use crate::dynamics::catenary::Catenary;
 
-    /// The compact product over the free degrees of freedom, f_int(0) + K₀·(u + β·v), equals
-    /// the straightforward evaluation (the exact internal force at u = 0 plus the element loop
-    /// over every bar's 3×3 tangent block, chord, bend and spring) at every free row to
-    /// rounding, and leaves the fixed rows alone; pseudo-random u and v, zero at the fixed
-    /// degrees of freedom, which never move (coarse 5-span 2002 catenary, 3-D and vertical
-    /// plane; about 0.1 s).
+    /// The compact evaluation over the free degrees of freedom,
+    /// M·(a + α·v) − f_ext + f_int(0) + K₀·(u + β·v), equals the straightforward one (the dense
+    /// inertia loop, the exact internal force at u = 0 and the element loop over every bar's
+    /// 3×3 tangent block, chord, bend and spring) at every free row to rounding, and leaves the
+    /// fixed rows alone; pseudo-random u, v and a, zero at the fixed degrees of freedom, which
+    /// never move (coarse 5-span 2002 catenary, 3-D and vertical plane; about 0.1 s).
     #[test]
     fn free_stiffness_product_equals_the_element_loop() {
         let text = include_str!("../../../../python/pcspark/data/en50318_2002.toml");
@@ -427,22 +476,38 @@ mod tests {
             let n = s.dofs();
             let zero = vec![0.0; n];
             let blocks = s.tangent_blocks(&zero);
-            let mut static_force_n = vec![0.0; n];
-            s.add_internal_force(&zero, &mut static_force_n);
-            let k = FreeStiffness::new(&s.fixed, &s.tangent_triplets(&zero), &static_force_n);
+            let mut f0 = vec![0.0; n];
+            s.add_internal_force(&zero, &mut f0);
+            let out_of_balance: Vec<f64> = f0.iter().zip(&s.load_n).map(|(f, l)| f - l).collect();
+            let k = FreeStiffness::new(s, &s.tangent_triplets(&zero), &out_of_balance);
             let moving = |i: usize, x: f64| if s.fixed[i] { 0.0 } else { x };
-            let u: Vec<f64> = (0..n)
-                .map(|i| moving(i, 0.02 * (0.37 * i as f64).sin()))
-                .collect();
-            let v: Vec<f64> = (0..n).map(|i| moving(i, (0.91 * i as f64).cos())).collect();
-            let beta_s = 2e-3;
-            let mut expected = static_force_n.clone();
-            s.add_tangent_product(&blocks, |i| u[i] + beta_s * v[i], 1.0, &mut expected);
+            let wave = |c: f64, amplitude: f64| -> Vec<f64> {
+                (0..n)
+                    .map(|i| moving(i, amplitude * (c * i as f64).sin()))
+                    .collect()
+            };
+            let mut st = State::at_rest(n);
+            (st.u, st.v, st.a) = (wave(0.37, 0.02), wave(0.91, 1.0), wave(0.53, 30.0));
+            let damping = Damping {
+                alpha_1_s: 0.3,
+                beta_s: 2e-3,
+            };
+            let mass_kg: Vec<f64> = (0..n).map(|i| s.mass_kg[i / 3]).collect();
+            let inertia = Inertia {
+                mass_kg: &mass_kg,
+                load_n: &s.load_n,
+            };
+            let mut expected = vec![0.0; n];
+            inertia.set(&st, damping.alpha_1_s, &mut expected);
+            for (e, f) in expected.iter_mut().zip(&f0) {
+                *e += f;
+            }
+            let x = |i: usize| st.u[i] + damping.beta_s * st.v[i];
+            s.add_tangent_product(&blocks, x, 1.0, &mut expected);
             let mut got = vec![0.0; n];
-            let mut scratch = k.scratch();
-            k.add(&u, &v, beta_s, &mut scratch, &mut got);
+            k.set(&st, damping, &mut k.scratch(), &mut got);
             let scale = expected.iter().fold(0.0f64, |w, f| w.max(f.abs()));
-            assert!(scale > 1.0, "a test load that moves the wires: {scale} N");
+            assert!(scale > 1.0, "a test state that moves the wires: {scale} N");
             for i in 0..n {
                 let want = if s.fixed[i] { 0.0 } else { expected[i] };
                 assert!(

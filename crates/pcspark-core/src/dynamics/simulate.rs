@@ -8,7 +8,7 @@ use super::config::{Config, Stepping};
 use super::contact::{ActiveContact, ContactNewton, penalty_force_n};
 use super::integrator::{Newmark, State, check_finite};
 use super::irregularity;
-use super::linear::{Linearised, Remainder};
+use super::linear::{Damping, Inertia, Linearised, Remainder};
 use super::pantograph::Pantograph;
 use super::sparse::{Cholesky, SymMatrix};
 use super::statics::{self, add_fixed_diagonal};
@@ -298,19 +298,24 @@ impl Model {
         let n_cat = self.catenary.structure.dofs();
         let alpha = self.config.catenary.damping.alpha_1_s;
         let (r_cat, r_panto) = r.split_at_mut(n_cat);
-        for (i, ri) in r_cat.iter_mut().enumerate() {
-            *ri = self.mass_kg[i] * (st.a[i] + alpha * st.v[i]) - self.load_n[i];
-        }
         for (k, ri) in r_panto.iter_mut().enumerate() {
             let i = n_cat + k;
             *ri = self.mass_kg[i] * st.a[i] - self.load_n[i];
         }
         let s = &self.catenary.structure;
         let beta = self.config.catenary.damping.beta_s;
+        let inertia = Inertia {
+            mass_kg: &self.mass_kg[..n_cat],
+            load_n: &self.load_n[..n_cat],
+        };
         let pass = if self.linear_cables {
+            let damping = Damping {
+                alpha_1_s: alpha,
+                beta_s: beta,
+            };
             let slack = self
                 .linear
-                .add_forces(s, &st.u, &st.v, beta, remainder, r_cat);
+                .set_forces(s, inertia, st, damping, remainder, r_cat);
             Pass {
                 slack,
                 rotation: 0.0,
@@ -321,6 +326,7 @@ impl Model {
                 self.linear.record_droppers(s, &st.u, remainder);
             }
             let bars = &self.lag_bound.bars;
+            inertia.set(st, alpha, r_cat);
             let (slack, rotation) = s.add_dynamic_force(bars, &st.u, &st.v, beta, r_cat);
             Pass {
                 slack,
