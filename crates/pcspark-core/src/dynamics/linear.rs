@@ -40,11 +40,11 @@ struct DropperBasis {
     axial_n_m: f64,
 }
 
-/// f_int(0) + K₀·x at the free degrees of freedom of the catenary: K₀ restricted to
-/// free × free (the fixed degrees of freedom never move, so their columns contribute nothing,
-/// and the residual zeroes their rows), assembled once. Its work scales with the free degrees
-/// of freedom, a third of them in the vertical plane, where the element loop
-/// ([`Structure::add_tangent_product`]) visits every one.
+/// M·(a + α·v) − f_ext + f_int(0) + K₀·x at the free degrees of freedom of the catenary, in one
+/// pass: K₀ restricted to free × free (the fixed degrees of freedom never move, so their
+/// columns contribute nothing, and the residual zeroes their rows), assembled once. Its work
+/// scales with the free degrees of freedom, a third of them in the vertical plane, where the
+/// element loop ([`Structure::add_tangent_product`]) and the dense [`Inertia`] visit every one.
 ///
 /// Numbered by free degree of freedom, K₀ is banded: the wires' nodes are numbered along
 /// them, so chords, bars and bends couple a row to the rows a few places away. Each offset
@@ -58,14 +58,14 @@ struct FreeStiffness {
     /// Lumped mass of each row, kg.
     mass_kg: Vec<f64>,
     /// f_int(0) − f_ext of each row (the static out-of-balance force, about zero), N.
-    static_force_n: Vec<f64>,
+    out_of_balance_n: Vec<f64>,
     /// (offset o, K₀[k][k + o] for every row k, N/m).
     diagonals: Vec<(isize, Vec<f64>)>,
     /// The other entries: (row, column, K₀ in N/m).
     scattered: Vec<(u32, u32, f64)>,
 }
 
-/// Scratch of [`FreeStiffness::add`]: x and f_int(0) + K₀·x per row.
+/// Scratch of [`FreeStiffness::set`]: x = u + β·v and the force of every row.
 #[derive(Debug, Clone, PartialEq)]
 struct FreeScratch {
     x: Vec<f64>,
@@ -75,7 +75,7 @@ struct FreeScratch {
 impl FreeStiffness {
     /// From the triplets of K₀ (fixed degrees of freedom left out; duplicates are summed), the
     /// nodal masses and f_int(0) − f_ext of every degree of freedom of `s`.
-    fn new(s: &Structure, k0: &[(usize, usize, f64)], static_force_n: &[f64]) -> Self {
+    fn new(s: &Structure, k0: &[(usize, usize, f64)], out_of_balance_n: &[f64]) -> Self {
         let fixed = &s.fixed;
         let rows: Vec<usize> = (0..fixed.len()).filter(|&i| !fixed[i]).collect();
         let n = rows.len();
@@ -109,14 +109,14 @@ impl FreeStiffness {
         }
         FreeStiffness {
             mass_kg: rows.iter().map(|&i| s.mass_kg[i / 3]).collect(),
-            static_force_n: rows.iter().map(|&i| static_force_n[i]).collect(),
+            out_of_balance_n: rows.iter().map(|&i| out_of_balance_n[i]).collect(),
             rows: rows.iter().map(|&i| i as u32).collect(),
             diagonals,
             scattered,
         }
     }
 
-    /// Scratch for [`Self::add`].
+    /// Scratch for [`Self::set`].
     fn scratch(&self) -> FreeScratch {
         let n = self.rows.len();
         FreeScratch {
@@ -134,7 +134,7 @@ impl FreeStiffness {
             .rows
             .iter()
             .zip(&self.mass_kg)
-            .zip(&self.static_force_n);
+            .zip(&self.out_of_balance_n);
         for ((xk, yk), ((&i, &m), &f0)) in x.iter_mut().zip(y.iter_mut()).zip(rows) {
             let i = i as usize;
             *xk = u[i] + damping.beta_s * v[i];
@@ -191,7 +191,7 @@ impl Inertia<'_> {
 #[derive(Debug, Clone, PartialEq)]
 enum LinearForce {
     /// Over the free degrees of freedom, when at most half of them are free (the vertical
-    /// plane: 18 % of the step before, 8 % after, per step 197 → 142 µs with the rest).
+    /// plane; measured in `docs/dynamics.md`).
     Free(FreeStiffness),
     /// Element by element with the bars' tangent blocks, when most degrees of freedom are free
     /// (3-D linearised cables): the blocks are less to stream per step than the diagonals of
@@ -208,7 +208,7 @@ enum LinearForce {
 /// The constant data of the linearised internal force.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Linearised {
-    /// f_int(0) + K₀·x.
+    /// M·(a + α·v) − f_ext + f_int(0) + K₀·x.
     force: LinearForce,
     droppers: Vec<DropperBasis>,
 }
@@ -337,7 +337,7 @@ pub struct Remainder {
     pub terms: Vec<SlackDropper>,
     /// gᵀΔ of every term in the last update.
     applied: Vec<f64>,
-    /// Scratch of [`Linearised::add_forces`].
+    /// Scratch of [`Linearised::set_forces`].
     scratch: FreeScratch,
 }
 
