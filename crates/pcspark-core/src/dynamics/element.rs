@@ -42,6 +42,37 @@ pub struct BarState {
     pub slack: bool,
 }
 
+/// The exact axial state of a bar, the one kernel of every bar force (the direction is left as
+/// the chord times 1/l, so that a caller needing only N·n = (N/l)·d does no further division).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Axial {
+    /// Current length l = |d|, m.
+    pub l_m: f64,
+    /// 1/l, 1/m.
+    pub inv_l: f64,
+    /// Axial force N = (E·A/L₀)·(l − L₀), zero when slack, N.
+    pub force_n: f64,
+    /// A tension-only bar with l ≤ L₀.
+    pub slack: bool,
+}
+
+impl Axial {
+    /// State for the chord `d` of a bar of unstrained length `l0_m` and axial stiffness
+    /// `material_n_m` = E·A/L₀ (one square root and one division).
+    #[inline(always)]
+    pub fn of_chord(d: &[f64; 3], l0_m: f64, material_n_m: f64, tension_only: bool) -> Axial {
+        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        let force = material_n_m * (l - l0_m);
+        let slack = tension_only && force <= 0.0;
+        Axial {
+            l_m: l,
+            inv_l: 1.0 / l,
+            force_n: if slack { 0.0 } else { force },
+            slack,
+        }
+    }
+}
+
 impl Bar {
     /// Length, direction and axial force at positions `a`, `b` of its two nodes.
     pub fn state(&self, a: &[f64; 3], b: &[f64; 3]) -> BarState {
@@ -51,16 +82,12 @@ impl Bar {
     /// Length, direction and axial force for the chord `d` from its first to its second node.
     #[inline]
     pub fn state_of_chord(&self, d: &[f64; 3]) -> BarState {
-        let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        let inv_l = 1.0 / l;
-        let n = [d[0] * inv_l, d[1] * inv_l, d[2] * inv_l];
-        let force = self.ea_n * (l - self.l0_m) / self.l0_m;
-        let slack = self.tension_only && force <= 0.0;
+        let a = Axial::of_chord(d, self.l0_m, self.ea_n / self.l0_m, self.tension_only);
         BarState {
-            n,
-            l_m: l,
-            force_n: if slack { 0.0 } else { force },
-            slack,
+            n: d.map(|di| di * a.inv_l),
+            l_m: a.l_m,
+            force_n: a.force_n,
+            slack: a.slack,
         }
     }
 

@@ -2,24 +2,62 @@
 //! lumped masses: the catenary of eq. 12 once its geometry is known. Three translational degrees
 //! of freedom per node, `dof = 3·node + axis` (axis 0 along track, 1 lateral, 2 vertical up).
 
-use super::element::{Bar, Bend, Chord};
+use super::element::{Axial, Bar, Bend, Chord};
 
 /// Gravitational acceleration, m/s².
 pub const GRAVITY_M_S2: f64 = 9.81;
 
-/// Constants of one bar for [`Structure::add_dynamic_force`]: its tangent at the reference
-/// state K₀ = k_g·I + (k_m − k_g)·n₀n₀ᵀ (n₀ = d₀/|d₀|, d₀ = X_b − X_a: 2 numbers instead of a
-/// 3×3 block, less memory to stream per step) and the coefficients of the stability measure.
+/// Everything [`Structure::add_dynamic_force`] reads of one bar, in one compact record (the pass
+/// streams these and the displacements, not the bars and node coordinates): the chord d₀ = X_b −
+/// X_a, L₀ and E·A/L₀ of the exact force, the tangent at the reference state K₀ = k_g·I +
+/// (k_m − k_g)·n₀n₀ᵀ (n₀ = d₀/|d₀|: 2 numbers instead of a 3×3 block), the coefficients of the
+/// stability measure and the bar's place in a chain of consecutive wire elements.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReferenceBar {
+    /// d₀ = X_b − X_a, m.
+    chord_m: [f64; 3],
+    /// L₀, m.
+    l0_m: f64,
+    /// E·A/L₀, N/m.
+    material_n_m: f64,
     /// k_g = N₀/l₀, N/m.
-    pub geometric_n_m: f64,
+    geometric_n_m: f64,
     /// (k_m − k_g)/|d₀|², N/m³.
-    pub material_excess_n_m3: f64,
+    material_excess_n_m3: f64,
     /// c².
-    pub c2: f64,
+    c2: f64,
     /// c²/|d₀|², 1/m².
-    pub c2_per_l2: f64,
+    c2_per_l2: f64,
+    /// At the first bar of a chain (bars i..i+len, not tension-only, nodes [a + k, a + k + 1]
+    /// for bar i + k): len; 0 for every other bar.
+    chain_len: usize,
+}
+
+impl ReferenceBar {
+    /// The force on the bar's second node (minus that on its first) for the changes
+    /// `du` = u_b − u_a, `dv` = v_b − v_a of its chord: the exact N·n + β·K₀·dv. With
+    /// c²·sin²φ (φ the rotation from d₀: sin²φ = 1 − (n·d₀)²/|d₀|²) and whether it is slack.
+    #[inline(always)]
+    fn force(
+        &self,
+        du: [f64; 3],
+        dv: [f64; 3],
+        beta_s: f64,
+        tension_only: bool,
+    ) -> ([f64; 3], f64, bool) {
+        let d0 = self.chord_m;
+        let d = [d0[0] + du[0], d0[1] + du[1], d0[2] + du[2]];
+        let a = Axial::of_chord(&d, self.l0_m, self.material_n_m, tension_only);
+        let per_l = a.force_n * a.inv_l;
+        let dot = (d0[0] * d[0] + d0[1] * d[1] + d0[2] * d[2]) * a.inv_l;
+        let rotation2 = self.c2 - self.c2_per_l2 * dot * dot;
+        // K₀·dv = k_g·dv + (k_m − k_g)·n₀(n₀·dv).
+        let along = self.material_excess_n_m3 * (d0[0] * dv[0] + d0[1] * dv[1] + d0[2] * dv[2]);
+        let f = std::array::from_fn(|i| {
+            per_l * d[i] + beta_s * (self.geometric_n_m * dv[i] + along * d0[i])
+        });
+        (f, rotation2, a.slack)
+    }
 }
 
 /// A grounded linear spring on one degree of freedom.
@@ -112,7 +150,9 @@ impl Structure {
     /// The per-bar constants of [`Self::add_dynamic_force`] at the reference state, with the
     /// stability-measure coefficient `c[bar]`.
     pub fn reference_bars(&self, c: &[f64]) -> Vec<ReferenceBar> {
-        self.bars
+        assert_eq!(c.len(), self.bars.len(), "one coefficient per bar");
+        let mut refs: Vec<ReferenceBar> = self
+            .bars
             .iter()
             .zip(c)
             .map(|(bar, &c)| {
@@ -121,21 +161,46 @@ impl Structure {
                 let [material, geometric] = bar.tangent_stiffness(&s);
                 let l2 = s.l_m * s.l_m;
                 ReferenceBar {
+                    chord_m: std::array::from_fn(|i| xb[i] - xa[i]),
+                    l0_m: bar.l0_m,
+                    material_n_m: bar.ea_n / bar.l0_m,
                     geometric_n_m: geometric,
                     material_excess_n_m3: (material - geometric) / l2,
                     c2: c * c,
                     c2_per_l2: c * c / l2,
+                    chain_len: 0,
                 }
             })
-            .collect()
+            .collect();
+        let chained = |i: usize| {
+            let bar = &self.bars[i];
+            !bar.tension_only && bar.nodes[1] == bar.nodes[0] + 1
+        };
+        let mut i = 0;
+        while i < self.bars.len() {
+            let mut end = i + 1;
+            if chained(i) {
+                while end < self.bars.len()
+                    && chained(end)
+                    && self.bars[end].nodes[0] == self.bars[end - 1].nodes[1]
+                {
+                    end += 1;
+                }
+                refs[i].chain_len = end - i;
+            }
+            i = end;
+        }
+        refs
     }
 
     /// out += f_int(u) + β·K₀·v in one pass over the elements: the exact internal force and the
-    /// stiffness-proportional damping force (K₀ of the bars from `refs`; chords, bends and
-    /// springs are linear, so theirs is their force at X + u + β·v). Returns the number of slack
-    /// tension-only bars and max over the bars of c·sin φ, φ the bar's rotation from its
-    /// reference direction (the one-pass stepping's stability measure:
-    /// sin²φ = 1 − (n·d₀)²/|d₀|², d₀ = X_b − X_a).
+    /// stiffness-proportional damping force (K₀ of the bars from `refs`, made by
+    /// [`Self::reference_bars`]; chords, bends and springs are linear, so theirs is their force
+    /// at X + u + β·v). Returns the number of slack tension-only bars and max over the bars of
+    /// c·sin φ, φ the bar's rotation from its reference direction (the one-pass stepping's
+    /// stability measure). The wires' chains of consecutive elements are a streaming loop (see
+    /// [`Self::add_chain_force`]), the other bars (droppers) one by one, both with the one
+    /// kernel `ReferenceBar::force`.
     pub fn add_dynamic_force(
         &self,
         refs: &[ReferenceBar],
@@ -144,25 +209,34 @@ impl Structure {
         beta_s: f64,
         out: &mut [f64],
     ) -> (usize, f64) {
+        assert_eq!(
+            refs.len(),
+            self.bars.len(),
+            "reference bars of this structure"
+        );
         let (mut slack, mut rotation2) = (0, 0.0f64);
-        for (bar, r) in self.bars.iter().zip(refs) {
-            let [a, b] = bar.nodes;
-            let (xa, xb) = (self.coords[a], self.coords[b]);
-            let d0: [f64; 3] = std::array::from_fn(|i| xb[i] - xa[i]);
-            let d: [f64; 3] = std::array::from_fn(|i| d0[i] + u[3 * b + i] - u[3 * a + i]);
-            let dv: [f64; 3] = std::array::from_fn(|i| v[3 * b + i] - v[3 * a + i]);
-            let s = bar.state_of_chord(&d);
-            slack += usize::from(s.slack);
-            let dot = d0[0] * s.n[0] + d0[1] * s.n[1] + d0[2] * s.n[2];
-            rotation2 = rotation2.max(r.c2 - r.c2_per_l2 * dot * dot);
-            // K₀·dv = k_g·dv + (k_m − k_g)·n₀(n₀·dv), n₀ = d₀/|d₀|.
-            let along = r.material_excess_n_m3 * (d0[0] * dv[0] + d0[1] * dv[1] + d0[2] * dv[2]);
-            for i in 0..3 {
-                let damping = r.geometric_n_m * dv[i] + along * d0[i];
-                let f = s.force_n * s.n[i] + beta_s * damping;
-                out[3 * a + i] -= f;
-                out[3 * b + i] += f;
+        let mut i = 0;
+        while i < refs.len() {
+            let len = refs[i].chain_len;
+            let first = self.bars[i].nodes[0];
+            if len > 0 {
+                let r = &refs[i..i + len];
+                rotation2 = rotation2.max(Self::add_chain_force(r, first, u, v, beta_s, out));
+                i += len;
+                continue;
             }
+            let bar = &self.bars[i];
+            let [a, b] = bar.nodes;
+            let du = std::array::from_fn(|k| u[3 * b + k] - u[3 * a + k]);
+            let dv = std::array::from_fn(|k| v[3 * b + k] - v[3 * a + k]);
+            let (f, r2, s) = refs[i].force(du, dv, beta_s, bar.tension_only);
+            slack += usize::from(s);
+            rotation2 = rotation2.max(r2);
+            for k in 0..3 {
+                out[3 * a + k] -= f[k];
+                out[3 * b + k] += f[k];
+            }
+            i += 1;
         }
         let w = |n: usize, axis: usize| {
             let i = 3 * n + axis;
@@ -174,6 +248,43 @@ impl Structure {
             out[s.dof] += s.stiffness_n_m * (u[s.dof] + beta_s * v[s.dof]);
         }
         (slack, rotation2.max(0.0).sqrt())
+    }
+
+    /// The forces of a chain of bars `refs` whose bar k joins nodes `first` + k and `first` +
+    /// k + 1, added into `out`; returns max c²·sin²φ. Contiguous slices of u, v and out, node k
+    /// receives (force of bar k − 1) − (force of bar k) in one update (the difference of two
+    /// near-equal tensions first, then the sum), the previous bar's force and node values
+    /// carried in registers.
+    fn add_chain_force(
+        refs: &[ReferenceBar],
+        first: usize,
+        u: &[f64],
+        v: &[f64],
+        beta_s: f64,
+        out: &mut [f64],
+    ) -> f64 {
+        let nodes = 3 * first..3 * (first + refs.len() + 1);
+        let (u, v) = (&u[nodes.clone()], &v[nodes.clone()]);
+        let (out, out_last) = out[nodes].split_at_mut(3 * refs.len());
+        let triple = |x: &[f64]| [x[0], x[1], x[2]];
+        let (mut ua, mut va) = (triple(u), triple(v));
+        let (mut carry, mut rotation2) = ([0.0; 3], 0.0f64);
+        let next = u[3..].chunks_exact(3).zip(v[3..].chunks_exact(3));
+        for ((r, (ub, vb)), o) in refs.iter().zip(next).zip(out.chunks_exact_mut(3)) {
+            let (ub, vb) = (triple(ub), triple(vb));
+            let du = std::array::from_fn(|k| ub[k] - ua[k]);
+            let dv = std::array::from_fn(|k| vb[k] - va[k]);
+            let (f, r2, _) = r.force(du, dv, beta_s, false);
+            rotation2 = rotation2.max(r2);
+            for k in 0..3 {
+                o[k] += carry[k] - f[k];
+            }
+            (carry, ua, va) = (f, ub, vb);
+        }
+        for k in 0..3 {
+            out_last[k] += carry[k];
+        }
+        rotation2
     }
 
     /// Transverse axes of the bending stencils: lateral and vertical, or vertical only.
@@ -191,14 +302,29 @@ impl Structure {
         }
     }
 
-    /// Bending forces `scale`·E·I·κ·∂κ/∂w for the transverse values `w(node, axis)`.
+    /// Bending forces `scale`·E·I·κ·∂κ/∂w for the transverse values `w(node, axis)`. The stencils
+    /// of a wire overlap in two nodes (bend k + 1 = [b, c, d] after bend k = [a, b, c]): such a
+    /// chain is one streaming loop in which each node's three contributions are summed in
+    /// registers and written once, and w read once per node.
     fn add_bending_force(&self, w: impl Fn(usize, usize) -> f64, scale: f64, out: &mut [f64]) {
-        for bend in &self.bends {
-            for axis in self.bend_axes() {
-                let m = scale * bend.weight * bend.curvature(bend.nodes.map(|n| w(n, axis)));
-                for k in 0..3 {
-                    out[3 * bend.nodes[k] + axis] += m * bend.coef[k];
+        let overlaps = |p: &Bend, q: &Bend| q.nodes[0] == p.nodes[1] && q.nodes[1] == p.nodes[2];
+        for axis in self.bend_axes() {
+            for chain in self.bends.chunk_by(overlaps) {
+                let [a, b, _] = chain[0].nodes;
+                let (mut wa, mut wb) = (w(a, axis), w(b, axis));
+                // Pending forces of the chain's last two nodes.
+                let (mut fa, mut fb) = (0.0, 0.0);
+                for bend in chain {
+                    let c = bend.nodes[2];
+                    let wc = w(c, axis);
+                    let m = scale * bend.weight * bend.curvature([wa, wb, wc]);
+                    out[3 * bend.nodes[0] + axis] += fa + m * bend.coef[0];
+                    (fa, fb) = (fb + m * bend.coef[1], m * bend.coef[2]);
+                    (wa, wb) = (wb, wc);
                 }
+                let [.., b, c] = chain[chain.len() - 1].nodes;
+                out[3 * b + axis] += fa;
+                out[3 * c + axis] += fb;
             }
         }
     }
