@@ -302,30 +302,55 @@ impl Structure {
         }
     }
 
-    /// Bending forces `scale`·E·I·κ·∂κ/∂w for the transverse values `w(node, axis)`. The stencils
-    /// of a wire overlap in two nodes (bend k + 1 = [b, c, d] after bend k = [a, b, c]): such a
-    /// chain is one streaming loop in which each node's three contributions are summed in
-    /// registers and written once, and w read once per node.
+    /// Bending forces `scale`·E·I·κ·∂κ/∂w for the transverse values `w(node, axis)`, both
+    /// transverse axes at once in 3-D (adjacent in every array: one two-lane operation), see
+    /// [`Self::add_bending_axes`].
     fn add_bending_force(&self, w: impl Fn(usize, usize) -> f64, scale: f64, out: &mut [f64]) {
+        if self.vertical_only {
+            self.add_bending_axes::<1>(2, w, scale, out);
+        } else {
+            self.add_bending_axes::<2>(1, w, scale, out);
+        }
+    }
+
+    /// Bending forces on the `N` axes from `first_axis`. The stencils of a wire overlap in two
+    /// nodes (bend k + 1 = [b, c, d] after bend k = [a, b, c]): such a chain is one streaming
+    /// loop in which each node's three contributions are summed in registers and written once,
+    /// and w read once per node.
+    fn add_bending_axes<const N: usize>(
+        &self,
+        first_axis: usize,
+        w: impl Fn(usize, usize) -> f64,
+        scale: f64,
+        out: &mut [f64],
+    ) {
         let overlaps = |p: &Bend, q: &Bend| q.nodes[0] == p.nodes[1] && q.nodes[1] == p.nodes[2];
-        for axis in self.bend_axes() {
-            for chain in self.bends.chunk_by(overlaps) {
-                let [a, b, _] = chain[0].nodes;
-                let (mut wa, mut wb) = (w(a, axis), w(b, axis));
-                // Pending forces of the chain's last two nodes.
-                let (mut fa, mut fb) = (0.0, 0.0);
-                for bend in chain {
-                    let c = bend.nodes[2];
-                    let wc = w(c, axis);
-                    let m = scale * bend.weight * bend.curvature([wa, wb, wc]);
-                    out[3 * bend.nodes[0] + axis] += fa + m * bend.coef[0];
-                    (fa, fb) = (fb + m * bend.coef[1], m * bend.coef[2]);
-                    (wa, wb) = (wb, wc);
-                }
-                let [.., b, c] = chain[chain.len() - 1].nodes;
-                out[3 * b + axis] += fa;
-                out[3 * c + axis] += fb;
+        let values = |n: usize| -> [f64; N] { std::array::from_fn(|k| w(n, first_axis + k)) };
+        let mut add = |n: usize, f: [f64; N]| {
+            let o = &mut out[3 * n + first_axis..3 * n + first_axis + N];
+            o.iter_mut().zip(f).for_each(|(o, f)| *o += f);
+        };
+        for chain in self.bends.chunk_by(overlaps) {
+            let [a, b, _] = chain[0].nodes;
+            let (mut wa, mut wb) = (values(a), values(b));
+            // Pending forces of the chain's last two nodes.
+            let (mut fa, mut fb) = ([0.0; N], [0.0; N]);
+            for bend in chain {
+                let wc = values(bend.nodes[2]);
+                let m: [f64; N] = std::array::from_fn(|k| {
+                    scale * bend.weight * bend.curvature([wa[k], wb[k], wc[k]])
+                });
+                add(
+                    bend.nodes[0],
+                    std::array::from_fn(|k| fa[k] + m[k] * bend.coef[0]),
+                );
+                fa = std::array::from_fn(|k| fb[k] + m[k] * bend.coef[1]);
+                fb = m.map(|m| m * bend.coef[2]);
+                (wa, wb) = (wb, wc);
             }
+            let [.., b, c] = chain[chain.len() - 1].nodes;
+            add(b, fa);
+            add(c, fb);
         }
     }
 
