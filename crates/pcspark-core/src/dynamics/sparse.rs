@@ -115,6 +115,10 @@ pub struct Cholesky {
     /// Decoupled DOFs (only their diagonal is stored) and the inverse of that diagonal.
     decoupled: Vec<u32>,
     decoupled_inv: Vec<f64>,
+    /// When the decoupled DOFs are many (two thirds in the vertical plane), they are solved by
+    /// one contiguous scaling of the whole vector, which vectorises: the inverse diagonal at
+    /// decoupled DOFs and exactly 1 elsewhere (so the coupled entries keep their bits).
+    dense_scale: Option<Vec<f64>>,
     /// Position in the elimination order of each DOF (`u32::MAX` for decoupled ones).
     position: Vec<u32>,
     /// The coupled DOFs in elimination order.
@@ -159,6 +163,7 @@ impl Cholesky {
             n,
             decoupled_inv: vec![0.0; decoupled.len()],
             decoupled,
+            dense_scale: None,
             position,
             order,
             first,
@@ -188,6 +193,13 @@ impl Cholesky {
             }
             *inv = 1.0 / d;
         }
+        self.dense_scale = (4 * self.decoupled.len() > self.n).then(|| {
+            let mut scale = vec![1.0; self.n];
+            for (&i, &inv) in self.decoupled.iter().zip(&self.decoupled_inv) {
+                scale[i as usize] = inv;
+            }
+            scale
+        });
         Ok(())
     }
 
@@ -294,8 +306,13 @@ impl Cholesky {
     /// multiply-adds' effect on the last bits).
     pub fn solve_in_place(&mut self, b: &mut [f64]) {
         assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
-        for (&i, &inv) in self.decoupled.iter().zip(&self.decoupled_inv) {
-            b[i as usize] *= inv;
+        match &self.dense_scale {
+            Some(scale) => b.iter_mut().zip(scale).for_each(|(x, s)| *x *= s),
+            None => {
+                for (&i, &inv) in self.decoupled.iter().zip(&self.decoupled_inv) {
+                    b[i as usize] *= inv;
+                }
+            }
         }
         let m = self.order.len();
         let y = self.forward.unknowns();
