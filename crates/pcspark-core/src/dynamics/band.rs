@@ -29,7 +29,9 @@ const WIDTHS: [usize; 4] = [NEAR, NEAR + 4, NEAR + 8, NEAR + 12];
 const SPILL_COST: usize = 40;
 const ROW_COST: usize = 8;
 
-/// Largest number of stored entries (8 bytes each) accepted for one triangle.
+/// Largest number of stored entries (8 bytes each) accepted for one factor or triangle: far
+/// above a catenary's (≈ 10⁵ to 10⁶), it stops a matrix without a narrow profile from
+/// exhausting memory.
 pub const MAX_ENTRIES: usize = 200_000_000;
 
 /// A unit lower triangular matrix L (diagonal implied) for y ← L⁻¹·y.
@@ -162,7 +164,8 @@ impl Band {
     }
 }
 
-fn check_size(entries: usize, m: usize) -> Result<()> {
+/// `entries` stored entries for a matrix of `m` rows, within [`MAX_ENTRIES`].
+pub fn check_size(entries: usize, m: usize) -> Result<()> {
     if entries > MAX_ENTRIES {
         return Err(Error::Config {
             path: "assembly".into(),

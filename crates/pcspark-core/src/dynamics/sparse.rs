@@ -16,7 +16,7 @@
 //!
 //! Sizes and times measured on the EN 50318 K_eff, and what was tried and lost: see [`Cholesky`].
 
-use super::band::{Band, Unfused, dot};
+use super::band::{Band, Unfused, check_size, dot};
 use crate::error::{Error, Result};
 use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
 
@@ -77,10 +77,6 @@ impl SymMatrix {
         })
     }
 }
-
-/// Largest envelope accepted, in stored entries (8 bytes each): far above a catenary's (≈ 10⁵
-/// to 10⁶), it stops a matrix without a narrow profile from exhausting memory.
-const MAX_ENVELOPE: usize = 200_000_000;
 
 /// An LLᵀ factorisation of the lower triangle of an SPD matrix, in envelope form
 /// (L = L̃·D with L̃ unit lower triangular).
@@ -152,7 +148,7 @@ impl Cholesky {
         start.push(0usize);
         for (k, &f) in first.iter().enumerate() {
             let len = start[k] + k - f as usize;
-            check_envelope(len, n)?;
+            check_size(len, n)?;
             start.push(len);
         }
         let decoupled: Vec<u32> = (0..n as u32)
@@ -354,20 +350,6 @@ impl std::fmt::Debug for Cholesky {
             .field("envelope", &self.values.len())
             .finish()
     }
-}
-
-/// An envelope of `len` entries for an `n × n` matrix within [`MAX_ENVELOPE`].
-fn check_envelope(len: usize, n: usize) -> Result<()> {
-    if len > MAX_ENVELOPE {
-        return Err(Error::Config {
-            path: "assembly".into(),
-            message: format!(
-                "the Cholesky envelope of this {n}×{n} matrix exceeds {MAX_ENVELOPE} entries \
-                 (the matrix has no narrow profile)"
-            ),
-        });
-    }
-    Ok(())
 }
 
 fn not_spd(dof: usize, pivot: f64) -> Error {
