@@ -82,13 +82,14 @@ impl SymMatrix {
 /// (L = L̃·D with L̃ unit lower triangular).
 ///
 /// Measured (bench `solve`, which prints these; the machine shared, so ratios are medians of
-/// interleaved batches against faer's simplicial AMD solve, the solver used before):
+/// interleaved batches against faer's simplicial AMD solve, the solver used before; in round 3
+/// the same code's ratio drifted by ±15 % between runs, so ranges over five runs are given):
 ///
 /// | K_eff | coupled DOFs | nnz(L) faer AMD | faer, RCM order | envelope (+ diagonal) | solve ratio, envelope passes | band passes (round 3) |
 /// |---|---|---|---|---|---|---|
-/// | 2002 3-D | 14 620 of 14 648 | 164 724 | 160 167 | 147 043 | 1.8–1.85 | 2.0–2.1 |
-/// | 2018 3-D | 26 361 of 26 409 | 297 429 | 289 725 | 265 382 | 1.7–1.8 | 1.9 |
-/// | 2002 vertical plane | 4 880 of 14 648 | 33 913 | 34 195 | 19 745 | 2.15 | 2.8–3.5 |
+/// | 2002 3-D | 14 620 of 14 648 | 164 724 | 160 167 | 147 043 | 1.8–1.85 | 1.76–2.1 |
+/// | 2018 3-D | 26 361 of 26 409 | 297 429 | 289 725 | 265 382 | 1.7–1.8 | 1.67–1.9 |
+/// | 2002 vertical plane | 4 880 of 14 648 | 33 913 | 34 195 | 19 745 | 2.15 | 2.1–2.9 |
 ///
 /// The envelope holds fewer entries than AMD's pattern and needs no row index (8 bytes an
 /// entry against 16). The band passes (issue 9, round 3: [`Band`], widths 12 for 3-D and 8 for
