@@ -219,11 +219,32 @@ class _Processes:
         return wait_futures(futures, return_when=FIRST_COMPLETED).done
 
     def restart(self) -> None:
-        self.pool.shutdown(wait=False, cancel_futures=True)
+        _discard(self.pool)
         self.pool = self._start()
 
     def close(self) -> None:
         self.pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _discard(pool: ProcessPoolExecutor) -> None:
+    """Shut a broken pool down and end the workers it still has. After a worker dies, CPython's
+    executor may leave live workers behind: its management thread can itself die in
+    ``terminate_broken`` (it iterates the workers' dict while another thread changes it), and a
+    live worker, a non-daemon child, then blocks the interpreter's exit. The executor has no
+    public handle on its workers, hence ``_processes``."""
+    processes = []
+    for _ in range(10):  # the dict may change while it is copied: the race above
+        try:
+            processes = list((getattr(pool, "_processes", None) or {}).values())
+            break
+        except RuntimeError:
+            time.sleep(0.01)
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    for process in processes:
+        process.join(timeout=5)
 
 
 class _Dask:
