@@ -460,27 +460,32 @@ struct Pass {
 }
 
 /// Zero the `fixed` rows of `r` and return the largest |r| of the others, N, or NaN if one is
-/// NaN (for [`Run::converged`]): one pass, as eight independent maxima, which vectorise.
+/// NaN (for [`Run::converged`]). One pass as eight independent maxima and eight sums of x·0
+/// (zero, or NaN where x is not finite): branch-free, so it vectorises. Only a non-finite sum
+/// takes the second, exact pass for the NaN.
 fn zero_fixed_rows(r: &mut [f64], fixed: &[bool]) -> f64 {
     let larger = |w: f64, x: f64| if x > w || x.is_nan() { x } else { w };
-    let mut lanes = [0.0f64; 8];
+    let keep = |x: f64, f: bool| if f { 0.0 } else { x };
+    let (mut lanes, mut poison) = ([0.0f64; 8], [0.0f64; 8]);
     let (mut rows, mut flags) = (r.chunks_exact_mut(8), fixed.chunks_exact(8));
     for (c, f) in (&mut rows).zip(&mut flags) {
         for k in 0..8 {
-            if f[k] {
-                c[k] = 0.0;
-            }
-            lanes[k] = larger(lanes[k], c[k].abs());
+            let x = keep(c[k], f[k]);
+            c[k] = x;
+            let ax = x.abs();
+            lanes[k] = if ax > lanes[k] { ax } else { lanes[k] };
+            poison[k] += x * 0.0;
         }
     }
     let rest = rows.into_remainder().iter_mut().zip(flags.remainder());
     let rest = rest.fold(0.0, |w, (x, &f)| {
-        if f {
-            *x = 0.0;
-        }
+        *x = keep(*x, f);
         larger(w, x.abs())
     });
-    lanes.into_iter().fold(rest, larger)
+    if poison.iter().sum::<f64>().is_finite() {
+        return lanes.into_iter().fold(rest, larger);
+    }
+    r.iter().fold(rest, |w, x| larger(w, x.abs()))
 }
 
 /// Duration of a run of `config` at `speed_m_s`: until the trailing pantograph reaches the end.
@@ -1084,5 +1089,31 @@ mod tests {
             worst[2][0] <= 2.0 * worst[0][0].max(worst[1][0]),
             "growing defect {worst:?}"
         );
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+        /// The branch-free pass zeroes the fixed rows and finds the largest |r| of the others
+        /// exactly as a plain loop does: NaN when a free row is NaN, ∞ when one is infinite and
+        /// none NaN, whatever the fixed rows held.
+        #[test]
+        fn zero_fixed_rows_agrees_with_a_plain_loop(
+            rows in proptest::collection::vec((0u8..8, -1e3f64..1e3, proptest::bool::ANY), 0..40),
+        ) {
+            let special = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -0.0];
+            let mut r: Vec<f64> = rows
+                .iter()
+                .map(|&(kind, x, _)| special.get(kind as usize).copied().unwrap_or(x))
+                .collect();
+            let fixed: Vec<bool> = rows.iter().map(|row| row.2).collect();
+            let want_r: Vec<f64> = r.iter().zip(&fixed).map(|(&x, &f)| if f { 0.0 } else { x }).collect();
+            let free = want_r.iter().zip(&fixed).filter(|p| !*p.1).map(|p| p.0.abs());
+            let want = if free.clone().any(f64::is_nan) { f64::NAN } else { free.fold(0.0, f64::max) };
+            let got = zero_fixed_rows(&mut r, &fixed);
+            proptest::prop_assert!(got == want || (got.is_nan() && want.is_nan()), "{got} vs {want}");
+            for (g, w) in r.iter().zip(&want_r) {
+                proptest::prop_assert!(g.to_bits() == w.to_bits() || (g.is_nan() && w.is_nan()));
+            }
+        }
     }
 }

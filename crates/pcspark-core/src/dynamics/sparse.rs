@@ -112,9 +112,12 @@ pub struct Cholesky {
     /// Decoupled DOFs (only their diagonal is stored) and the inverse of that diagonal.
     decoupled: Vec<u32>,
     decoupled_inv: Vec<f64>,
-    /// When the decoupled DOFs are many (two thirds in the vertical plane), they are solved by
-    /// one contiguous scaling of the whole vector, which vectorises: the inverse diagonal at
-    /// decoupled DOFs and exactly 1 elsewhere (so the coupled entries keep their bits).
+    /// The decoupled DOFs whose diagonal is not exactly 1 and their inverse diagonals: a unit
+    /// row (a fixed DOF's, two thirds of all in the vertical plane) leaves b as it is.
+    scaled: Vec<(u32, f64)>,
+    /// When the scaled DOFs are many, they are solved by one contiguous scaling of the whole
+    /// vector, which vectorises: the inverse diagonal at scaled DOFs and exactly 1 elsewhere
+    /// (so the other entries keep their bits).
     dense_scale: Option<Vec<f64>>,
     /// Position in the elimination order of each DOF (`u32::MAX` for decoupled ones).
     position: Vec<u32>,
@@ -160,6 +163,7 @@ impl Cholesky {
             n,
             decoupled_inv: vec![0.0; decoupled.len()],
             decoupled,
+            scaled: Vec::new(),
             dense_scale: None,
             position,
             order,
@@ -190,9 +194,13 @@ impl Cholesky {
             }
             *inv = 1.0 / d;
         }
-        self.dense_scale = (4 * self.decoupled.len() > self.n).then(|| {
+        self.scaled.clear();
+        let pairs = self.decoupled.iter().zip(&self.decoupled_inv);
+        self.scaled
+            .extend(pairs.filter(|p| *p.1 != 1.0).map(|(&i, &inv)| (i, inv)));
+        self.dense_scale = (4 * self.scaled.len() > self.n).then(|| {
             let mut scale = vec![1.0; self.n];
-            for (&i, &inv) in self.decoupled.iter().zip(&self.decoupled_inv) {
+            for &(i, inv) in &self.scaled {
                 scale[i as usize] = inv;
             }
             scale
@@ -306,7 +314,7 @@ impl Cholesky {
         match &self.dense_scale {
             Some(scale) => b.iter_mut().zip(scale).for_each(|(x, s)| *x *= s),
             None => {
-                for (&i, &inv) in self.decoupled.iter().zip(&self.decoupled_inv) {
+                for &(i, inv) in &self.scaled {
                     b[i as usize] *= inv;
                 }
             }
