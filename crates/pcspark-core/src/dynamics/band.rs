@@ -21,8 +21,9 @@ const NEAR: usize = 8;
 /// Multiply-adds of the chain after the far part joins it.
 const LATE: usize = 3;
 
-/// Band widths the kernel is compiled for: [`NEAR`] plus whole groups of four.
-const WIDTHS: [usize; 4] = [NEAR, NEAR + 4, NEAR + 8, NEAR + 12];
+/// Band widths the kernel is compiled for: narrower than [`NEAR`] (every entry in registers:
+/// the vertical plane's rows hold 4 to 7 entries), then [`NEAR`] plus whole groups of four.
+const WIDTHS: [usize; 6] = [4, 6, NEAR, NEAR + 4, NEAR + 8, NEAR + 12];
 
 /// Cost of a spill row (its extra dot product and the branches into it) in band entries, and
 /// of a row's fixed work, for the choice of the width.
@@ -122,23 +123,26 @@ impl Band {
     #[inline(always)]
     fn substitute_with<S: SubMul>(&mut self) {
         match self.width {
-            w if w == WIDTHS[0] => self.kernel::<S, { WIDTHS[0] }>(),
-            w if w == WIDTHS[1] => self.kernel::<S, { WIDTHS[1] }>(),
-            w if w == WIDTHS[2] => self.kernel::<S, { WIDTHS[2] }>(),
-            _ => self.kernel::<S, { WIDTHS[3] }>(),
+            w if w == WIDTHS[0] => self.kernel::<S, { WIDTHS[0] }, { WIDTHS[0] }>(),
+            w if w == WIDTHS[1] => self.kernel::<S, { WIDTHS[1] }, { WIDTHS[1] }>(),
+            w if w == WIDTHS[2] => self.kernel::<S, { WIDTHS[2] }, NEAR>(),
+            w if w == WIDTHS[3] => self.kernel::<S, { WIDTHS[3] }, NEAR>(),
+            w if w == WIDTHS[4] => self.kernel::<S, { WIDTHS[4] }, NEAR>(),
+            _ => self.kernel::<S, { WIDTHS[5] }, NEAR>(),
         }
     }
 
-    /// The substitution for band width W.
+    /// The substitution for band width W with the N = min(W, [`NEAR`]) newest unknowns in
+    /// registers.
     #[inline(always)]
-    fn kernel<S: SubMul, const W: usize>(&mut self) {
+    fn kernel<S: SubMul, const W: usize, const N: usize>(&mut self) {
         let y = &mut self.work[..];
-        let mut win = [0.0f64; NEAR]; // the unknowns of columns k − NEAR..k
+        let mut win = [0.0f64; N]; // the unknowns of columns k − N..k
         let mut spill = 0;
         let mut next = self.spill_rows.first().map_or(usize::MAX, |&r| r as usize);
         for (k, row) in self.values.chunks_exact(W).enumerate() {
-            let (far, near) = row.split_at(W - NEAR);
-            let mut rest = dot::<S>(far, &y[k..k + W - NEAR]);
+            let (far, near) = row.split_at(W - N);
+            let mut rest = dot::<S>(far, &y[k..k + W - N]);
             if k == next {
                 let f = self.spill_first[spill] as usize;
                 let entries =
@@ -151,15 +155,15 @@ impl Band {
                     .map_or(usize::MAX, |&r| r as usize);
             }
             let mut t = y[k + W];
-            for d in 0..NEAR - LATE {
+            for d in 0..N - LATE {
                 t = S::sub_mul(t, near[d], win[d]);
             }
             t -= rest;
-            for d in NEAR - LATE..NEAR {
+            for d in N - LATE..N {
                 t = S::sub_mul(t, near[d], win[d]);
             }
             y[k + W] = t;
-            win = std::array::from_fn(|d| if d + 1 < NEAR { win[d + 1] } else { t });
+            win = std::array::from_fn(|d| if d + 1 < N { win[d + 1] } else { t });
         }
     }
 }
@@ -256,12 +260,15 @@ mod tests {
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]
         /// Both kernels (unfused, and fused where the CPU has FMA) agree with the reference on
-        /// triangles of every width class, spill rows included.
+        /// triangles of every width class (rows up to `longest` entries; the test below checks
+        /// that each class is chosen), spill rows included.
         #[test]
         fn substitution_agrees_with_the_row_by_row_reference(
             lens in prop::collection::vec(0usize..30, 0..80),
+            longest in 1usize..30,
             seed in 0u64..1000,
         ) {
+            let lens: Vec<usize> = lens.iter().map(|l| l % (longest + 1)).collect();
             let first: Vec<u32> = lens.iter().enumerate().map(|(k, &l)| k.saturating_sub(l) as u32).collect();
             // Entries small enough that L stays well conditioned.
             let entry = |k: usize, j: usize| (((k * 31 + j * 17) as u64 + seed) as f64).sin() * 0.3 / (1.0 + (k - j) as f64);
@@ -277,6 +284,19 @@ mod tests {
                     prop_assert!((got - want).abs() <= 1e-12 * scale, "{got} vs {want} (fused {fused})");
                 }
             }
+        }
+    }
+
+    /// Rows of every length up to w, and a few longer, get the band of width w: each kernel
+    /// of [`WIDTHS`] is reached by the test above.
+    #[test]
+    fn every_width_class_is_chosen() {
+        for w in WIDTHS {
+            let first: Vec<u32> = (0..400)
+                .map(|k: usize| k.saturating_sub(k % (w + 1)) as u32)
+                .collect();
+            let band = Band::new(&first, |_, _| 1.0).unwrap();
+            assert_eq!(band.width, w, "rows up to {w} entries");
         }
     }
 }
