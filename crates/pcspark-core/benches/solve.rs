@@ -11,7 +11,7 @@ use faer::sparse::linalg::cholesky::{
     self, CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering,
 };
 use faer::{Conj, MatMut, Par, Side, perm::PermRef};
-use pcspark_core::dynamics::sparse::{Cholesky, SymMatrix};
+use pcspark_core::dynamics::sparse::{Cholesky, LANES, SymMatrix};
 use pcspark_core::dynamics::{Config, Model};
 use std::hint::black_box;
 use std::time::Instant;
@@ -164,6 +164,26 @@ fn solve(c: &mut Criterion) {
             "{name}: solve (best) faer {:.1} µs, envelope {:.1} µs; median ratio {ratio:.2}",
             old * 1e6,
             new * 1e6,
+        );
+        // Four right-hand sides side by side (the contact's columns) against four solves.
+        let mut lanes = [(); LANES].map(|_| rhs.clone());
+        let chol_cell = std::cell::RefCell::new(&mut chol);
+        let (four, side_by_side, ratio) = compare(
+            &rhs,
+            &mut |b| (0..LANES).for_each(|_| chol_cell.borrow_mut().solve_in_place(b)),
+            &mut |b| {
+                let [l0, l1, l2, l3] = &mut lanes;
+                l0.copy_from_slice(b);
+                chol_cell
+                    .borrow_mut()
+                    .solve_lanes_in_place([l0, l1, l2, l3]);
+            },
+        );
+        println!(
+            "{name}: {LANES} right-hand sides (best) one by one {:.1} µs, side by side {:.1} µs; \
+             median ratio {ratio:.2}",
+            four * 1e6,
+            side_by_side * 1e6,
         );
         let mut b = rhs.clone();
         g.bench_function(format!("{name}: faer simplicial AMD"), |bench| {

@@ -49,6 +49,8 @@ pub struct Band {
     spill_values: Vec<f64>,
     /// W zeros (the columns left of the first row), then the m unknowns.
     work: Vec<f64>,
+    /// The same for [`LANES`] right-hand sides at once (allocated at their first use).
+    lanes: Vec<Lanes>,
     fused: bool,
 }
 
@@ -80,6 +82,7 @@ impl Band {
             spill_start: vec![0],
             spill_values: Vec::new(),
             work: vec![0.0; m + width],
+            lanes: Vec::new(),
             fused: fused_available(),
         };
         for k in (0..m).filter(|&k| len(k) > width) {
@@ -99,15 +102,42 @@ impl Band {
         &mut self.work[self.width..]
     }
 
+    /// The unknowns of [`LANES`] right-hand sides, lane r of row k at `[k][r]` (before and
+    /// after [`Self::substitute_lanes`]).
+    pub fn lane_unknowns(&mut self) -> &mut [Lanes] {
+        let len = self.work.len();
+        if self.lanes.len() != len {
+            self.lanes = vec![[0.0; LANES]; len];
+        }
+        &mut self.lanes[self.width..]
+    }
+
     /// y ← L⁻¹·y in place.
     pub fn substitute(&mut self) {
+        let mut y = std::mem::take(&mut self.work);
+        self.dispatch(&mut y);
+        self.work = y;
+    }
+
+    /// Y ← L⁻¹·Y in place for the [`LANES`] right-hand sides of [`Self::lane_unknowns`]: one
+    /// pass over L for all of them, each lane bit-identical to [`Self::substitute`] of its
+    /// right-hand side alone (the same operations in the same order, side by side).
+    pub fn substitute_lanes(&mut self) {
+        self.lane_unknowns();
+        let mut y = std::mem::take(&mut self.lanes);
+        self.dispatch(&mut y);
+        self.lanes = y;
+    }
+
+    /// The kernel for this CPU on `y` (W zeros, then the unknowns).
+    fn dispatch<V: Value>(&self, y: &mut [V]) {
         #[cfg(target_arch = "x86_64")]
         if self.fused {
             // SAFETY: `fused` is true only where the CPU reports AVX2 and FMA.
-            unsafe { self.substitute_fma() };
+            unsafe { self.substitute_fma(y) };
             return;
         }
-        self.substitute_with::<Unfused>();
+        self.substitute_with::<Unfused, V>(y);
     }
 
     /// [`Self::substitute_with`] with fused multiply-adds and 256-bit vectors.
@@ -116,38 +146,37 @@ impl Band {
     /// The CPU must support AVX2 and FMA.
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "avx2,fma")]
-    unsafe fn substitute_fma(&mut self) {
-        self.substitute_with::<Fused>();
+    unsafe fn substitute_fma<V: Value>(&self, y: &mut [V]) {
+        self.substitute_with::<Fused, V>(y);
     }
 
     #[inline(always)]
-    fn substitute_with<S: SubMul>(&mut self) {
+    fn substitute_with<S: SubMul, V: Value>(&self, y: &mut [V]) {
         match self.width {
-            w if w == WIDTHS[0] => self.kernel::<S, { WIDTHS[0] }, { WIDTHS[0] }>(),
-            w if w == WIDTHS[1] => self.kernel::<S, { WIDTHS[1] }, { WIDTHS[1] }>(),
-            w if w == WIDTHS[2] => self.kernel::<S, { WIDTHS[2] }, NEAR>(),
-            w if w == WIDTHS[3] => self.kernel::<S, { WIDTHS[3] }, NEAR>(),
-            w if w == WIDTHS[4] => self.kernel::<S, { WIDTHS[4] }, NEAR>(),
-            _ => self.kernel::<S, { WIDTHS[5] }, NEAR>(),
+            w if w == WIDTHS[0] => self.kernel::<S, V, { WIDTHS[0] }, { WIDTHS[0] }>(y),
+            w if w == WIDTHS[1] => self.kernel::<S, V, { WIDTHS[1] }, { WIDTHS[1] }>(y),
+            w if w == WIDTHS[2] => self.kernel::<S, V, { WIDTHS[2] }, NEAR>(y),
+            w if w == WIDTHS[3] => self.kernel::<S, V, { WIDTHS[3] }, NEAR>(y),
+            w if w == WIDTHS[4] => self.kernel::<S, V, { WIDTHS[4] }, NEAR>(y),
+            _ => self.kernel::<S, V, { WIDTHS[5] }, NEAR>(y),
         }
     }
 
     /// The substitution for band width W with the N = min(W, [`NEAR`]) newest unknowns in
     /// registers.
     #[inline(always)]
-    fn kernel<S: SubMul, const W: usize, const N: usize>(&mut self) {
-        let y = &mut self.work[..];
-        let mut win = [0.0f64; N]; // the unknowns of columns k − N..k
+    fn kernel<S: SubMul, V: Value, const W: usize, const N: usize>(&self, y: &mut [V]) {
+        let mut win = [V::ZERO; N]; // the unknowns of columns k − N..k
         let mut spill = 0;
         let mut next = self.spill_rows.first().map_or(usize::MAX, |&r| r as usize);
         for (k, row) in self.values.chunks_exact(W).enumerate() {
             let (far, near) = row.split_at(W - N);
-            let mut rest = dot::<S>(far, &y[k..k + W - N]);
+            let mut rest = dot::<S, V>(far, &y[k..k + W - N]);
             if k == next {
                 let f = self.spill_first[spill] as usize;
                 let entries =
                     &self.spill_values[self.spill_start[spill]..self.spill_start[spill + 1]];
-                rest += dot::<S>(entries, &y[f + W..k]);
+                rest = rest.add(dot::<S, V>(entries, &y[f + W..k]));
                 spill += 1;
                 next = self
                     .spill_rows
@@ -156,15 +185,63 @@ impl Band {
             }
             let mut t = y[k + W];
             for d in 0..N - LATE {
-                t = S::sub_mul(t, near[d], win[d]);
+                t = t.sub_mul::<S>(near[d], win[d]);
             }
-            t -= rest;
+            t = t.sub(rest);
             for d in N - LATE..N {
-                t = S::sub_mul(t, near[d], win[d]);
+                t = t.sub_mul::<S>(near[d], win[d]);
             }
             y[k + W] = t;
             win = std::array::from_fn(|d| if d + 1 < N { win[d + 1] } else { t });
         }
+    }
+}
+
+/// Right-hand sides solved side by side by [`Band::substitute_lanes`] (one 256-bit vector).
+pub const LANES: usize = 4;
+
+/// One unknown of every lane.
+pub type Lanes = [f64; LANES];
+
+/// What the kernel substitutes: one unknown (f64) or one of every lane ([`Lanes`]), with the
+/// same operations lane by lane.
+pub trait Value: Copy {
+    const ZERO: Self;
+    /// self − a·b.
+    fn sub_mul<S: SubMul>(self, a: f64, b: Self) -> Self;
+    fn add(self, other: Self) -> Self;
+    fn sub(self, other: Self) -> Self;
+}
+
+impl Value for f64 {
+    const ZERO: f64 = 0.0;
+    #[inline(always)]
+    fn sub_mul<S: SubMul>(self, a: f64, b: f64) -> f64 {
+        S::sub_mul(self, a, b)
+    }
+    #[inline(always)]
+    fn add(self, other: f64) -> f64 {
+        self + other
+    }
+    #[inline(always)]
+    fn sub(self, other: f64) -> f64 {
+        self - other
+    }
+}
+
+impl Value for Lanes {
+    const ZERO: Lanes = [0.0; LANES];
+    #[inline(always)]
+    fn sub_mul<S: SubMul>(self, a: f64, b: Lanes) -> Lanes {
+        std::array::from_fn(|r| S::sub_mul(self[r], a, b[r]))
+    }
+    #[inline(always)]
+    fn add(self, other: Lanes) -> Lanes {
+        std::array::from_fn(|r| self[r] + other[r])
+    }
+    #[inline(always)]
+    fn sub(self, other: Lanes) -> Lanes {
+        std::array::from_fn(|r| self[r] - other[r])
     }
 }
 
@@ -224,20 +301,20 @@ fn fused_available() -> bool {
 
 /// a·b with four partial sums (a fixed order: deterministic, and vectorisable).
 #[inline(always)]
-pub fn dot<S: SubMul>(a: &[f64], b: &[f64]) -> f64 {
+pub fn dot<S: SubMul, V: Value>(a: &[f64], b: &[V]) -> V {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
     let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
     let (ra, rb) = (ca.remainder(), cb.remainder());
-    let mut acc = [0.0f64; 4];
+    let mut acc = [V::ZERO; 4];
     for (x, y) in ca.zip(cb) {
         for l in 0..4 {
-            acc[l] = S::sub_mul(acc[l], -x[l], y[l]);
+            acc[l] = acc[l].sub_mul::<S>(-x[l], y[l]);
         }
     }
-    let mut s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
+    let mut s = (acc[0].add(acc[2])).add(acc[1].add(acc[3]));
     for (x, y) in ra.iter().zip(rb) {
-        s = S::sub_mul(s, -x, *y);
+        s = s.sub_mul::<S>(-x, *y);
     }
     s
 }

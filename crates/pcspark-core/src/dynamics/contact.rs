@@ -3,6 +3,8 @@
 //! the linear shape functions of the wire element under the head and P applied to its two
 //! nodes with the same weights (a consistent nodal load). No penetration means no force.
 
+use super::sparse::{Cholesky, LANES};
+
 /// Contact force for the penetration `penetration_m`, N (zero when the gap is open).
 #[inline]
 pub fn penalty_force_n(stiffness_n_m: f64, penetration_m: f64) -> f64 {
@@ -23,6 +25,27 @@ pub struct ActiveContact {
     pub wire_dofs: [usize; 2],
     /// Shape-function weights of the contact point.
     pub weights: [f64; 2],
+    /// Vertical degrees of freedom of the next free wire nodes ahead of the head (in the
+    /// direction of travel), `usize::MAX` where there are fewer: their columns are solved
+    /// beside the first one the head needs ([`ContactNewton`]).
+    pub ahead: [usize; LANES - 1],
+}
+
+/// Solves with K_eff for the cached columns: one right-hand side, or [`LANES`] side by side.
+pub trait Solve {
+    /// b ← K⁻¹·b.
+    fn one(&mut self, b: &mut [f64]);
+    /// b_r ← K⁻¹·b_r for every lane r, in one pass.
+    fn lanes(&mut self, b: [&mut [f64]; LANES]);
+}
+
+impl Solve for Cholesky {
+    fn one(&mut self, b: &mut [f64]) {
+        self.solve_in_place(b);
+    }
+    fn lanes(&mut self, b: [&mut [f64]; LANES]) {
+        self.solve_lanes_in_place(b);
+    }
 }
 
 /// A slack dropper removed from K_eff for the Newton correction: the rank-one term
@@ -126,45 +149,97 @@ pub struct ContactNewton {
     terms: Vec<Term>,
     s: Vec<f64>,
     rhs: Vec<f64>,
+    /// Zero right-hand sides for the lanes of a side-by-side solve that have no column.
+    pad: Vec<Vec<f64>>,
 }
 
 impl ContactNewton {
     /// A cache for `pantographs` heads (three columns each, plus slack).
     pub fn new(pantographs: usize) -> ContactNewton {
         ContactNewton {
-            capacity: 4 * pantographs + 2,
+            capacity: (2 + LANES) * pantographs + 2,
             ..Default::default()
         }
     }
 
     /// Make sure K⁻¹b is cached for `key` (b = e_dof, or `g` of a dropper), most recently used
-    /// last; an evicted column's storage is reused.
+    /// last. A missing unit column is solved beside the missing ones of `ahead` (the columns
+    /// the head needs next: up to [`LANES`] for about the price of one solve).
     fn ensure(
         &mut self,
         key: Column,
         g: &[(usize, f64)],
-        solve: &mut dyn FnMut(&mut [f64]),
+        ahead: &[usize],
+        solver: &mut dyn Solve,
         n: usize,
     ) {
-        if let Some(k) = self.cache.iter().position(|c| c.key == key) {
+        if let Some(k) = self.position(key) {
             let hit = self.cache.remove(k);
             self.cache.push(hit);
             return;
         }
-        let (mut e, support) = if self.cache.len() >= self.capacity {
+        let mut keys = [key; LANES];
+        let mut len = 1;
+        if let Column::Dof(_) = key {
+            for &d in ahead {
+                let k = Column::Dof(d);
+                if len < LANES
+                    && d != usize::MAX
+                    && !keys[..len].contains(&k)
+                    && self.position(k).is_none()
+                {
+                    keys[len] = k;
+                    len += 1;
+                }
+            }
+        }
+        if len == 1 {
+            let (mut e, support) = self.free_column(n);
+            match key {
+                Column::Dof(d) => e[d] = 1.0,
+                Column::Dropper(_) => g.iter().for_each(|&(d, c)| e[d] += c),
+            }
+            solver.one(&mut e);
+            self.cache.push(Cached::new(key, e, support));
+            return;
+        }
+        let mut fresh: [(Vec<f64>, Vec<u32>); LANES] = Default::default();
+        for (f, k) in fresh.iter_mut().zip(&keys[..len]) {
+            *f = self.free_column(n);
+            if let Column::Dof(d) = *k {
+                f.0[d] = 1.0;
+            }
+        }
+        // Lanes without a column solve zeros (and stay zero).
+        self.pad.resize_with(LANES - len, || vec![0.0; n]);
+        let mut lanes = fresh[..len]
+            .iter_mut()
+            .map(|c| &mut c.0[..])
+            .chain(self.pad.iter_mut().map(|p| &mut p[..]));
+        solver.lanes(std::array::from_fn(|_| {
+            lanes.next().expect("LANES right-hand sides")
+        }));
+        // The needed column last: the most recently used.
+        for ((e, support), &k) in fresh.into_iter().zip(&keys[..len]).rev() {
+            self.cache.push(Cached::new(k, e, support));
+        }
+    }
+
+    fn position(&self, key: Column) -> Option<usize> {
+        self.cache.iter().position(|c| c.key == key)
+    }
+
+    /// A zero vector of length n and room for its support: the least recently used column's
+    /// when the cache is full.
+    fn free_column(&mut self, n: usize) -> (Vec<f64>, Vec<u32>) {
+        if self.cache.len() >= self.capacity {
             let old = self.cache.remove(0);
             let mut e = old.column;
             e.fill(0.0);
             (e, old.support)
         } else {
             (vec![0.0; n], Vec::new())
-        };
-        match key {
-            Column::Dof(d) => e[d] = 1.0,
-            Column::Dropper(_) => g.iter().for_each(|&(d, c)| e[d] += c),
         }
-        solve(&mut e);
-        self.cache.push(Cached::new(key, e, support));
     }
 
     /// Turn `y = K⁻¹r` (in place) into (K + k_s·G Gᵀ − Σ k_d·g_d g_dᵀ)⁻¹ r for the active
@@ -175,7 +250,7 @@ impl ContactNewton {
         contacts: &[ActiveContact],
         ks: f64,
         slack: &[SlackDropper],
-        solve: &mut dyn FnMut(&mut [f64]),
+        solver: &mut dyn Solve,
     ) {
         let m = contacts.len() + slack.len();
         if m == 0 {
@@ -184,7 +259,10 @@ impl ContactNewton {
         let n = y.len();
         // Room for every column of this call: the ones just used are then the most recent and
         // none is evicted before the capacitance matrix is built.
-        self.capacity = self.capacity.max(3 * contacts.len() + slack.len() + 2);
+        // The columns solved ahead take room too.
+        self.capacity = self
+            .capacity
+            .max((2 + LANES) * contacts.len() + slack.len() + 2);
         let mut terms = std::mem::take(&mut self.terms);
         terms.clear();
         for c in contacts {
@@ -209,9 +287,10 @@ impl ContactNewton {
             z: [(Column::Dropper(d.dropper), 1.0, 0); 3],
             z_len: 1,
         }));
-        for t in &terms {
+        for (j, t) in terms.iter().enumerate() {
+            let ahead = contacts.get(j).map_or(&[][..], |c| &c.ahead[..]);
             for &(key, _, _) in &t.z[..t.z_len] {
-                self.ensure(key, &t.g, solve, n);
+                self.ensure(key, &t.g, ahead, solver, n);
             }
         }
         // Cache positions once every column is in (a hit moves its column to the end).
@@ -301,6 +380,68 @@ mod tests {
         }
     }
 
+    /// A dense solve for the tests: side by side is one by one. Counts its calls.
+    struct Dense<F>(F, usize);
+
+    impl<F: FnMut(&mut [f64])> Solve for Dense<F> {
+        fn one(&mut self, b: &mut [f64]) {
+            self.1 += 1;
+            (self.0)(b);
+        }
+        fn lanes(&mut self, b: [&mut [f64]; LANES]) {
+            self.1 += 1;
+            b.into_iter().for_each(|x| (self.0)(x));
+        }
+    }
+
+    /// A head moving along a wire of 12 nodes: with the columns ahead solved beside the one
+    /// it needs, the corrections are the same to the bit and take 5 solves instead of 12.
+    #[test]
+    fn columns_ahead_are_solved_together_and_change_nothing() {
+        let n = 13; // wire DOFs 0..12, head 12
+        let kinv = |v: &mut [f64]| {
+            let mut a = vec![0.0; n * n];
+            for i in 0..n {
+                a[i * n + i] = 4.0;
+                if i + 1 < n - 1 {
+                    a[i * n + i + 1] = -1.0;
+                    a[(i + 1) * n + i] = -1.0;
+                }
+            }
+            solve_dense(&mut a, v, n);
+        };
+        let run = |look_ahead: bool| {
+            let (mut cn, mut solver) = (ContactNewton::new(1), Dense(kinv, 0));
+            let mut out = Vec::new();
+            for i in 0..10 {
+                let ahead = std::array::from_fn(|k| {
+                    if look_ahead && i + 2 + k < 12 {
+                        i + 2 + k
+                    } else {
+                        usize::MAX
+                    }
+                });
+                let c = ActiveContact {
+                    head_dof: 12,
+                    wire_dofs: [i, i + 1],
+                    weights: [0.4, 0.6],
+                    ahead,
+                };
+                let mut y: Vec<f64> = (0..n).map(|j| ((i * n + j) as f64).sin()).collect();
+                cn.correct(&mut y, &[c], 3.0, &[], &mut solver);
+                out.extend(y.iter().map(|x| x.to_bits()));
+            }
+            (out, solver.1)
+        };
+        let ((alone, solves_alone), (ahead, solves_ahead)) = (run(false), run(true));
+        assert_eq!(alone, ahead);
+        assert_eq!(solves_alone, 12, "the head's column and the wire's 11");
+        assert!(
+            solves_ahead <= 5,
+            "{solves_ahead} solves with the columns ahead"
+        );
+    }
+
     fn woodbury_case(with_dropper: bool) {
         let k = [
             [4.0, 1.0, 0.0, 0.0],
@@ -316,6 +457,7 @@ mod tests {
             head_dof: 3,
             wire_dofs: [1, 2],
             weights: [0.3, 0.7],
+            ahead: [0, usize::MAX, usize::MAX],
         };
         let ks = 2.5;
         let r = [1.0, -2.0, 0.5, 3.0];
@@ -328,7 +470,7 @@ mod tests {
         };
         let slack = if with_dropper { vec![dropper] } else { vec![] };
         let mut cn = ContactNewton::new(1);
-        cn.correct(&mut y, &[c], ks, &slack, &mut |v| kinv(v));
+        cn.correct(&mut y, &[c], ks, &slack, &mut Dense(kinv, 0));
         let g = [0.0, -0.3, -0.7, 1.0];
         let mut gd = [0.0; 4];
         for &(d, c) in &dropper.g {

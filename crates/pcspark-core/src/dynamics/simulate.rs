@@ -210,9 +210,16 @@ impl Model {
             forces[p] = force;
             if force > 0.0 {
                 let wire_dofs = nodes.map(|n| 3 * n + 2);
+                let mut ahead = self
+                    .catenary
+                    .contact_nodes_ahead(nodes[1])
+                    .iter()
+                    .map(|&n| 3 * n + 2)
+                    .filter(|&d| !self.fixed[d]);
                 active.push(ActiveContact {
                     head_dof: panto.head_dof(),
                     wire_dofs,
+                    ahead: std::array::from_fn(|_| ahead.next().unwrap_or(usize::MAX)),
                     // A fixed wire DOF takes no part in the Newton update.
                     weights: std::array::from_fn(
                         |k| if self.fixed[wire_dofs[k]] { 0.0 } else { w[k] },
@@ -920,13 +927,12 @@ impl<'m> Run<'m> {
     /// Woodbury terms of the active contacts and the slack droppers.
     fn newton_correction(&mut self) {
         self.chol.solve_in_place(&mut self.residual);
-        let chol = &mut self.chol;
         self.contact_newton.correct(
             &mut self.residual,
             &self.active,
             self.model.config.contact.stiffness_n_m,
             &self.remainder.terms,
-            &mut |v| chol.solve_in_place(v),
+            &mut self.chol,
         );
     }
 

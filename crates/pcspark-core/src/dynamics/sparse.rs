@@ -16,6 +16,7 @@
 //!
 //! Sizes and times measured on the EN 50318 K_eff, and what was tried and lost: see [`Cholesky`].
 
+pub use super::band::LANES;
 use super::band::{Band, Unfused, check_size, dot};
 use crate::error::{Error, Result};
 use faer::sparse::{SparseColMat, SparseColMatRef, Triplet};
@@ -252,10 +253,11 @@ impl Cholesky {
                 let fj = self.first[j] as usize;
                 let lo = fi.max(fj);
                 let row_j = &done[self.start[j]..self.start[j + 1]];
-                let s = row_i[j - fi] - dot::<Unfused>(&row_i[lo - fi..j - fi], &row_j[lo - fj..]);
+                let s =
+                    row_i[j - fi] - dot::<Unfused, f64>(&row_i[lo - fi..j - fi], &row_j[lo - fj..]);
                 row_i[j - fi] = s / self.diag[j];
             }
-            let d = self.diag[i] - dot::<Unfused>(row_i, row_i);
+            let d = self.diag[i] - dot::<Unfused, f64>(row_i, row_i);
             if !(d > 0.0 && d.is_finite()) {
                 return Err(not_spd(self.order[i] as usize, d));
             }
@@ -310,15 +312,7 @@ impl Cholesky {
     /// passes by [`Band::substitute`] (see there for the kernel and for the fused
     /// multiply-adds' effect on the last bits).
     pub fn solve_in_place(&mut self, b: &mut [f64]) {
-        assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
-        match &self.dense_scale {
-            Some(scale) => b.iter_mut().zip(scale).for_each(|(x, s)| *x *= s),
-            None => {
-                for &(i, inv) in &self.scaled {
-                    b[i as usize] *= inv;
-                }
-            }
-        }
+        self.scale_decoupled(b);
         let m = self.order.len();
         let y = self.forward.unknowns();
         for (yk, &i) in y.iter_mut().zip(&self.order) {
@@ -332,6 +326,53 @@ impl Cholesky {
         self.backward.substitute();
         for (&i, &x) in self.order.iter().rev().zip(self.backward.unknowns().iter()) {
             b[i as usize] = x;
+        }
+    }
+
+    /// [`Self::solve_in_place`] of [`LANES`] right-hand sides at once, one pass over the
+    /// factor for all (about the cost of one solve): each result is bit-identical to its solve
+    /// alone.
+    pub fn solve_lanes_in_place(&mut self, b: [&mut [f64]; LANES]) {
+        let mut b = b;
+        for x in b.iter_mut() {
+            self.scale_decoupled(x);
+        }
+        let m = self.order.len();
+        let y = self.forward.lane_unknowns();
+        for (yk, &i) in y.iter_mut().zip(&self.order) {
+            *yk = std::array::from_fn(|r| b[r][i as usize]);
+        }
+        self.forward.substitute_lanes();
+        let y = self.forward.lane_unknowns();
+        let y = &*y;
+        let z = self.backward.lane_unknowns();
+        for (k, zk) in z.iter_mut().enumerate() {
+            let p = self.inv_pivot[m - 1 - k];
+            *zk = y[m - 1 - k].map(|v| v * p);
+        }
+        self.backward.substitute_lanes();
+        for (&i, x) in self
+            .order
+            .iter()
+            .rev()
+            .zip(self.backward.lane_unknowns().iter())
+        {
+            for (br, &xr) in b.iter_mut().zip(x) {
+                br[i as usize] = xr;
+            }
+        }
+    }
+
+    /// The decoupled DOFs of `b` divided by their diagonal (the rest of the solve leaves them).
+    fn scale_decoupled(&self, b: &mut [f64]) {
+        assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
+        match &self.dense_scale {
+            Some(scale) => b.iter_mut().zip(scale).for_each(|(x, s)| *x *= s),
+            None => {
+                for &(i, inv) in &self.scaled {
+                    b[i as usize] *= inv;
+                }
+            }
         }
     }
 
@@ -582,6 +623,25 @@ mod tests {
             let a = spd(n, band, &couplings, &decoupled);
             let b: Vec<f64> = (0..n).map(|i| ((i as u64 * 31 + seed) as f64).sin()).collect();
             check_solve(&a, &b);
+            // Four right-hand sides solved side by side give, bit for bit, their solves alone.
+            let mut chol = Cholesky::new(&a).unwrap();
+            let mut lanes: Vec<Vec<f64>> = (0..LANES as u64)
+                .map(|r| (0..n).map(|i| ((i as u64 * 31 + seed + 7 * r) as f64).sin()).collect())
+                .collect();
+            let singles: Vec<Vec<f64>> = lanes
+                .iter()
+                .map(|b| {
+                    let mut x = b.clone();
+                    chol.solve_in_place(&mut x);
+                    x
+                })
+                .collect();
+            let [l0, l1, l2, l3] = &mut lanes[..] else { unreachable!() };
+            chol.solve_lanes_in_place([l0, l1, l2, l3]);
+            for (got, want) in lanes.iter().zip(&singles) {
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                prop_assert_eq!(bits(got), bits(want));
+            }
         }
     }
 

@@ -121,6 +121,14 @@ impl Catenary {
         (z, [a, b], w)
     }
 
+    /// The contact-wire nodes further along the track than `node`.
+    pub fn contact_nodes_ahead(&self, node: usize) -> &[usize] {
+        let s = &self.structure;
+        let x = s.coords[node][0];
+        let k = self.contact_nodes.partition_point(|&n| s.coords[n][0] <= x);
+        &self.contact_nodes[k..]
+    }
+
     /// Put the static reaction of every support spring into the constant load, so that the
     /// shape-found state is an exact equilibrium, and record the remaining out-of-balance force.
     fn balance_supports(&mut self) {
