@@ -123,7 +123,7 @@ def test_cli_validate_2002_reports_ranges_and_exit_code(monkeypatch):
     assert payload["edition"] == "2002" and [x["speed_kmh"] for x in payload["runs"]] == [250.0, 300.0]
     run = payload["runs"][0]
     assert set(run["stats"]) == set(dynamics.STAT_KEYS) and set(run["ranges"]) <= set(run["stats"])
-    assert {"wall_s", "simulated_s", "dofs", "dt_s", "pantographs", "pantograph", "steps", "iterations_per_step", "converged_steps"} <= set(run)
+    assert {"wall_s", "simulated_s", "dofs", "dt_s", "pantographs", "pantograph", "steps", "iterations_per_step", "converged_steps", "iterated_bar_steps"} <= set(run)
     assert run["steps"] == round(run["simulated_s"] / run["dt_s"]) and run["iterations_per_step"] >= 1.0
     failed = any(not all(x["pass"].values()) for x in payload["runs"])
     assert r.exit_code == (1 if failed else 0)

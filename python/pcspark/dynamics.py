@@ -202,8 +202,10 @@ def _result(raw: dict, wall_s: float | None) -> DynamicsResult:
     droppers = pl.DataFrame(raw["droppers"]).with_columns(slackened=pl.col("min_force_n") <= 0.0)
     steps = pl.DataFrame({"time_s": t, "slack_droppers": raw["slack_droppers"], "iterations": raw["iterations"]})
     info = dict(raw["info"])
-    # Steps of the one-pass stepping iterated to convergence (the cables beyond its stability bound).
+    # Steps of the one-pass stepping iterated to convergence (many cable bars beyond its stability
+    # bound), and steps that iterated their few bars beyond it.
     info["converged_steps"] = int(raw["converged_steps"])
+    info["iterated_bar_steps"] = int(raw["iterated_bar_steps"])
     if wall_s is not None:
         info["wall_s"] = wall_s
     wind = wind_result(raw["wind"], t, raw["position_m"], raw["info"]["window_m"]) if "wind" in raw else None

@@ -34,7 +34,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         out.time_s.len(),
         its as f64 / out.time_s.len() as f64
     );
-    println!("converged (fallback) steps: {}", out.converged_steps);
+    println!(
+        "converged (fallback) steps: {}, steps with iterated bars: {}",
+        out.converged_steps, out.iterated_bar_steps
+    );
     for p in 0..model.pantographs.len() {
         println!("{:?}", en50318::statistics(&model, &out, p));
     }

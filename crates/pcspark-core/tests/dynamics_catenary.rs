@@ -521,6 +521,15 @@ fn one_pass_stepping_reproduces_the_converged_statistics() {
         "residual checks per step: converged {ia:.2}, one-pass {ib:.2}; {} of {steps} steps iterated",
         b.1.converged_steps
     );
+    // The contact wire's kink under the head takes a few bars beyond the one-pass stability
+    // bound now and then: those steps iterate these bars (and stay one-pass).
+    let out = &b.1;
+    assert!(
+        out.iterated_bar_steps > 0 && out.converged_steps == 0,
+        "{} steps with iterated bars, {} converged",
+        out.iterated_bar_steps,
+        out.converged_steps
+    );
 }
 
 #[test]

@@ -120,6 +120,7 @@ fn output_dict<'py>(
     d.set_item("slack_droppers", out.slack_droppers.into_pyarray(py))?;
     d.set_item("iterations", out.iterations.into_pyarray(py))?;
     d.set_item("converged_steps", out.converged_steps)?;
+    d.set_item("iterated_bar_steps", out.iterated_bar_steps)?;
     if let Some(aero) = &model.aero {
         let w = PyDict::new(py);
         w.set_item("speed_at_wires_m_s", aero.speed_m_s)?;

@@ -149,6 +149,7 @@ def _run_json(result, p: int, speed_kmh: float, ranges=None) -> dict:
         "steps": result.steps.height - 1,
         "iterations_per_step": float(result.steps["iterations"][1:].mean()),
         "converged_steps": info["converged_steps"],
+        "iterated_bar_steps": info["iterated_bar_steps"],
     }
     if result.wind is not None:
         run["wind"] = {"displacements": result.wind.displacements.to_dicts(), "warnings": result.wind.warnings}

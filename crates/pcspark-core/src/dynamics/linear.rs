@@ -25,10 +25,11 @@ use super::element::BarState;
 use super::integrator::State;
 use super::structure::Structure;
 
-/// One dropper's linearisation at the static state.
+/// One bar's linearisation at the static state: a dropper's, or a cable bar's iterated within
+/// a one-pass step ([`Remainder::iterate_bars`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct DropperBasis {
-    /// Index of the dropper in `Structure::bars`.
+struct BarBasis {
+    /// Index of the bar in `Structure::bars`.
     bar: usize,
     /// Static force on its second node, N.
     force0_n: [f64; 3],
@@ -38,6 +39,34 @@ struct DropperBasis {
     direction: [f64; 3],
     /// Axial stiffness E·A/L₀, N/m.
     axial_n_m: f64,
+}
+
+impl BarBasis {
+    /// The linearisation of bar `bar` of `s` at u = 0.
+    fn at_rest(s: &Structure, bar: usize) -> BarBasis {
+        let b = &s.bars[bar];
+        let st = b.state(&s.coords[b.nodes[0]], &s.coords[b.nodes[1]]);
+        BarBasis {
+            bar,
+            force0_n: force_vector(&st),
+            block: b.tangent_block(&st),
+            direction: st.n,
+            axial_n_m: b.ea_n / b.l0_m,
+        }
+    }
+
+    /// N(u) = f(u) − f(0) − K₀·(u_b − u_a) on the bar's second node, and whether it is slack.
+    fn nonlinear(&self, s: &Structure, u: &[f64]) -> ([f64; 3], bool) {
+        let st = bar_state(s, self.bar, u);
+        let f = force_vector(&st);
+        let [a, b] = s.bars[self.bar].nodes;
+        let du: [f64; 3] = std::array::from_fn(|i| u[3 * b + i] - u[3 * a + i]);
+        let k = &self.block;
+        let out = std::array::from_fn(|i| {
+            f[i] - self.force0_n[i] - (k[i][0] * du[0] + k[i][1] * du[1] + k[i][2] * du[2])
+        });
+        (out, st.slack)
+    }
 }
 
 /// M·(a + α·v) − f_ext + f_int(0) + K₀·x at the free degrees of freedom of the catenary, in one
@@ -210,7 +239,7 @@ enum LinearForce {
 pub struct Linearised {
     /// M·(a + α·v) − f_ext + f_int(0) + K₀·x.
     force: LinearForce,
-    droppers: Vec<DropperBasis>,
+    droppers: Vec<BarBasis>,
 }
 
 impl Linearised {
@@ -222,16 +251,7 @@ impl Linearised {
         s.add_internal_force(&zero, &mut static_force_n);
         let droppers = dropper_bars
             .iter()
-            .map(|&bar| {
-                let st = bar_state(s, bar, &zero);
-                DropperBasis {
-                    bar,
-                    force0_n: force_vector(&st),
-                    block: blocks[bar],
-                    direction: st.n,
-                    axial_n_m: s.bars[bar].ea_n / s.bars[bar].l0_m,
-                }
-            })
+            .map(|&bar| BarBasis::at_rest(s, bar))
             .collect();
         Linearised {
             force: if 2 * s.fixed.iter().filter(|&&f| !f).count() <= s.dofs() {
@@ -290,7 +310,7 @@ impl Linearised {
         }
         let mut slack = 0;
         for (k, d) in self.droppers.iter().enumerate() {
-            let (f, is_slack) = self.correction(s, d, u);
+            let (f, is_slack) = d.nonlinear(s, u);
             slack += usize::from(is_slack);
             add_pair(s, d.bar, &f, out);
             rem.nonlinear[k] = f;
@@ -303,23 +323,10 @@ impl Linearised {
     /// one-pass stepping, whose internal force comes from the exact elements).
     pub fn record_droppers(&self, s: &Structure, u: &[f64], rem: &mut Remainder) {
         for (k, d) in self.droppers.iter().enumerate() {
-            let (f, is_slack) = self.correction(s, d, u);
+            let (f, is_slack) = d.nonlinear(s, u);
             rem.nonlinear[k] = f;
             rem.slack[k] = is_slack;
         }
-    }
-
-    /// N_d(u) on the dropper's second node, and whether it is slack.
-    fn correction(&self, s: &Structure, d: &DropperBasis, u: &[f64]) -> ([f64; 3], bool) {
-        let st = bar_state(s, d.bar, u);
-        let f = force_vector(&st);
-        let [a, b] = s.bars[d.bar].nodes;
-        let du: [f64; 3] = std::array::from_fn(|i| u[3 * b + i] - u[3 * a + i]);
-        let k = &d.block;
-        let out = std::array::from_fn(|i| {
-            f[i] - d.force0_n[i] - (k[i][0] * du[0] + k[i][1] * du[1] + k[i][2] * du[2])
-        });
-        (out, st.slack)
     }
 }
 
@@ -337,6 +344,9 @@ pub struct Remainder {
     pub terms: Vec<SlackDropper>,
     /// gᵀΔ of every term in the last update.
     applied: Vec<f64>,
+    /// Cable bars beyond the one-pass stability bound in this step, iterated like the droppers
+    /// (their exact force's change over an update enters the remainder), with N(u) of each.
+    iterated: Vec<(BarBasis, [f64; 3])>,
     /// Scratch of [`Linearised::set_forces`].
     scratch: FreeScratch,
 }
@@ -350,6 +360,7 @@ impl Remainder {
             slack: vec![false; n],
             terms: Vec::new(),
             applied: Vec::new(),
+            iterated: Vec::new(),
             scratch: match &lin.force {
                 LinearForce::Free(k) => k.scratch(),
                 LinearForce::Elements { .. } => FreeScratch {
@@ -385,6 +396,16 @@ impl Remainder {
         }
     }
 
+    /// Iterate the cable bars `bars` of `s` within this step (none: the plain one-pass step),
+    /// their N recorded at `u`.
+    pub fn iterate_bars(&mut self, s: &Structure, bars: &[u32], u: &[f64]) {
+        self.iterated.clear();
+        self.iterated.extend(bars.iter().map(|&bar| {
+            let basis = BarBasis::at_rest(s, bar as usize);
+            (basis, basis.nonlinear(s, u).0)
+        }));
+    }
+
     /// Record gᵀΔ of every term for the update Δ just solved.
     pub fn record_update(&mut self, delta: &[f64]) {
         self.applied.clear();
@@ -400,12 +421,18 @@ impl Remainder {
     pub fn update(&mut self, lin: &Linearised, s: &Structure, u: &[f64], r: &mut [f64]) -> usize {
         let mut slack = 0;
         for (k, d) in lin.droppers.iter().enumerate() {
-            let (f, is_slack) = lin.correction(s, d, u);
+            let (f, is_slack) = d.nonlinear(s, u);
             slack += usize::from(is_slack);
             let change = std::array::from_fn(|i| f[i] - self.nonlinear[k][i]);
             add_pair(s, d.bar, &change, r);
             self.nonlinear[k] = f;
             self.slack[k] = is_slack;
+        }
+        for (d, nonlinear) in &mut self.iterated {
+            let f = d.nonlinear(s, u).0;
+            let change = std::array::from_fn(|i| f[i] - nonlinear[i]);
+            add_pair(s, d.bar, &change, r);
+            *nonlinear = f;
         }
         for (t, &gd) in self.terms.iter().zip(&self.applied) {
             for &(dof, c) in &t.g {
@@ -415,10 +442,15 @@ impl Remainder {
         slack
     }
 
-    /// Largest |r| at the droppers' degrees of freedom that are not `fixed`, zeroing fixed ones.
+    /// Largest |r| at the degrees of freedom of the droppers and the iterated bars that are not
+    /// `fixed`, zeroing fixed ones.
     pub fn worst(&self, lin: &Linearised, s: &Structure, fixed: &[bool], r: &mut [f64]) -> f64 {
         let mut worst = 0.0f64;
-        for d in &lin.droppers {
+        let bars = lin
+            .droppers
+            .iter()
+            .chain(self.iterated.iter().map(|b| &b.0));
+        for d in bars {
             for node in s.bars[d.bar].nodes {
                 for dof in 3 * node..3 * node + 3 {
                     if fixed[dof] {

@@ -373,8 +373,16 @@ struct LagBound {
 }
 
 impl LagBound {
-    /// The largest ρ of a step taken in one pass (ω·Δt ≤ 1.8, against the limit 2).
+    /// The largest ρ of a cable bar whose change is lagged in a one-pass step (ω·Δt ≤ 1.8,
+    /// against the limit 2); the bars beyond it are iterated within the step.
     const LIMIT: f64 = 0.81;
+
+    /// Most bars beyond [`Self::LIMIT`] that a one-pass step iterates; with more the step is
+    /// iterated to convergence as a whole. Measured: the EN 50318:2018 run at 320 km/h has 1 to
+    /// 4 bars beyond it in 7.8 % of its steps (the contact wire's kink under the head), a run
+    /// far outside the bound (h = 0.5 m, Δt = 2 ms) 20 to 60 in nearly every step, where the
+    /// lag of the many bars just below the bound is no longer negligible (0.4 N on the max).
+    const MAX_ITERATED: usize = 8;
 
     fn new(s: &Structure, dt_s: f64) -> LagBound {
         let coef = s
@@ -683,9 +691,13 @@ pub struct RunOutput {
     pub monitor_lateral_m: Vec<Vec<f64>>,
     /// Per monitored node: vertical displacement from the calm static state, m.
     pub monitor_vertical_m: Vec<Vec<f64>>,
-    /// Steps of a one-pass run iterated to convergence instead, because the cables had rotated
-    /// beyond the one-pass stability bound (`simulation.stepping`).
+    /// Steps of a one-pass run iterated to convergence instead, because more than
+    /// [`LagBound::MAX_ITERATED`] cable bars had rotated beyond the one-pass stability bound
+    /// (`simulation.stepping`).
     pub converged_steps: usize,
+    /// Steps of a one-pass run whose few cable bars beyond the stability bound were iterated
+    /// within the step (the others lagged as usual).
+    pub iterated_bar_steps: usize,
 }
 
 /// A run in progress: the model, the state, the scratch and the records.
@@ -698,6 +710,8 @@ pub struct Run<'m> {
     forces: Vec<f64>,
     active: Vec<ActiveContact>,
     contact_newton: ContactNewton,
+    /// Scratch: the cable bars beyond the one-pass stability bound.
+    beyond: Vec<u32>,
     /// Droppers' nonlinear forces of the linearised model (empty for exact cables).
     remainder: Remainder,
     /// max ρ of the one-pass stability bound at the last element pass.
@@ -760,6 +774,7 @@ impl<'m> Run<'m> {
             forces,
             active,
             contact_newton,
+            beyond: Vec::new(),
             remainder,
             rotation: pass.rotation,
             output,
@@ -795,7 +810,7 @@ impl<'m> Run<'m> {
     /// One Newmark step with modified-Newton iterations.
     pub fn step(&mut self) -> Result<()> {
         let m = self.model;
-        if m.one_pass && self.rotation < LagBound::LIMIT {
+        if m.one_pass && (self.rotation < LagBound::LIMIT || self.few_beyond()) {
             self.step_one_pass()
         } else {
             if m.one_pass {
@@ -876,6 +891,19 @@ impl<'m> Run<'m> {
         let mut slack = pass.slack;
         let mut worst = pass.worst_n;
         let s = &m.catenary.structure;
+        // Cable bars beyond the stability bound are not lagged: their change over the updates
+        // is iterated, as the droppers' is.
+        self.beyond.clear();
+        if !m.linear_cables && pass.rotation >= LagBound::LIMIT {
+            s.bars_beyond(
+                &m.lag_bound.bars,
+                &self.state.u,
+                LagBound::LIMIT,
+                &mut self.beyond,
+            );
+            self.output.iterated_bar_steps += 1;
+        }
+        self.remainder.iterate_bars(s, &self.beyond, &self.state.u);
         let (ca, cv) = (nm.mass_coef(), nm.damping_coef());
         for iteration in 1..=m.config.simulation.max_iterations {
             if self.converged(t, worst)? {
@@ -908,6 +936,20 @@ impl<'m> Run<'m> {
             worst = worst.max(m.contact_worst(&st.u, t, &mut self.residual));
         }
         Err(not_converged(t, m))
+    }
+
+    /// Whether at most [`LagBound::MAX_ITERATED`] cable bars are beyond the one-pass stability
+    /// bound in the current state.
+    fn few_beyond(&mut self) -> bool {
+        let m = self.model;
+        let s = &m.catenary.structure;
+        s.bars_beyond(
+            &m.lag_bound.bars,
+            &self.state.u,
+            LagBound::LIMIT,
+            &mut self.beyond,
+        );
+        self.beyond.len() <= LagBound::MAX_ITERATED
     }
 
     /// Save the state as the previous one and advance the time; returns the new time, s.

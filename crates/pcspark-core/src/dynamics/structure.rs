@@ -49,14 +49,21 @@ impl ReferenceBar {
         let d = [d0[0] + du[0], d0[1] + du[1], d0[2] + du[2]];
         let a = Axial::of_chord(&d, self.l0_m, self.material_n_m, tension_only);
         let per_l = a.force_n * a.inv_l;
-        let dot = (d0[0] * d[0] + d0[1] * d[1] + d0[2] * d[2]) * a.inv_l;
-        let rotation2 = self.c2 - self.c2_per_l2 * dot * dot;
+        let rotation2 = self.rotation2(&d, a.inv_l);
         // K₀·dv = k_g·dv + (k_m − k_g)·n₀(n₀·dv).
         let along = self.material_excess_n_m3 * (d0[0] * dv[0] + d0[1] * dv[1] + d0[2] * dv[2]);
         let f = std::array::from_fn(|i| {
             per_l * d[i] + beta_s * (self.geometric_n_m * dv[i] + along * d0[i])
         });
         (f, rotation2, a.slack)
+    }
+
+    /// c²·sin²φ for the chord `d` of length 1/`inv_l`.
+    #[inline(always)]
+    fn rotation2(&self, d: &[f64; 3], inv_l: f64) -> f64 {
+        let d0 = self.chord_m;
+        let dot = (d0[0] * d[0] + d0[1] * d[1] + d0[2] * d[2]) * inv_l;
+        self.c2 - self.c2_per_l2 * dot * dot
     }
 }
 
@@ -248,6 +255,23 @@ impl Structure {
             out[s.dof] += s.stiffness_n_m * (u[s.dof] + beta_s * v[s.dof]);
         }
         (slack, rotation2.max(0.0).sqrt())
+    }
+
+    /// The bars whose stability measure c·sin φ of [`Self::add_dynamic_force`] is at least
+    /// `limit` at displacements `u`, ascending, into `out`.
+    pub fn bars_beyond(&self, refs: &[ReferenceBar], u: &[f64], limit: f64, out: &mut Vec<u32>) {
+        out.clear();
+        for (i, (r, bar)) in refs.iter().zip(&self.bars).enumerate() {
+            if r.c2 < limit * limit {
+                continue;
+            }
+            let [a, b] = bar.nodes;
+            let d = std::array::from_fn(|k| r.chord_m[k] + (u[3 * b + k] - u[3 * a + k]));
+            let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            if r.rotation2(&d, 1.0 / l) >= limit * limit {
+                out.push(i as u32);
+            }
+        }
     }
 
     /// The forces of a chain of bars `refs` whose bar k joins nodes `first` + k and `first` +
