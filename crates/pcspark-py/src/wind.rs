@@ -67,6 +67,12 @@ fn wind_field<'py>(
     Ok(d)
 }
 
+/// Two spectra on the same frequencies: along-wind and vertical.
+type SpectrumPair<'py> = (
+    Bound<'py, numpy::PyArray1<f64>>,
+    Bound<'py, numpy::PyArray1<f64>>,
+);
+
 /// Kaimal and Panofsky spectra at `frequency_hz` (one-sided, m²/s² per Hz).
 #[pyfunction]
 #[pyo3(signature = (frequency_hz, *, mean_speed_m_s, height_m, roughness_m))]
@@ -76,10 +82,7 @@ fn wind_spectra<'py>(
     mean_speed_m_s: f64,
     height_m: f64,
     roughness_m: f64,
-) -> PyPcResult<(
-    Bound<'py, numpy::PyArray1<f64>>,
-    Bound<'py, numpy::PyArray1<f64>>,
-)> {
+) -> PyPcResult<SpectrumPair<'py>> {
     let c = conditions(mean_speed_m_s, 0.0, height_m, roughness_m, 16.0);
     c.validate()?;
     let f = frequency_hz.as_slice()?;
