@@ -151,7 +151,7 @@ fn element_pass(c: &mut Criterion) {
         };
         let beta = m.config.catenary.damping.beta_s;
         let coef: Vec<f64> = (0..s.bars.len()).map(|i| 0.1 + 1e-4 * i as f64).collect();
-        let (refs, old_refs) = (s.reference_bars(&coef), old_reference_bars(s, &coef));
+        let (refs, old_refs) = (s.reference_bars(&coef, None), old_reference_bars(s, &coef));
         let (u, v) = state(s.dofs());
         let (mut out_old, mut out_new) = (vec![0.0; s.dofs()], vec![0.0; s.dofs()]);
         let r_old = old_pass(s, &old_refs, &u, &v, beta, &mut out_old);

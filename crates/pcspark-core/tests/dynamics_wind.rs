@@ -7,6 +7,7 @@
 use pcspark_core::Error;
 use pcspark_core::dynamics::aero::AeroLoad;
 use pcspark_core::dynamics::catenary::Catenary;
+use pcspark_core::dynamics::config::Stepping;
 use pcspark_core::dynamics::element::Bar;
 use pcspark_core::dynamics::integrator::Newmark;
 use pcspark_core::dynamics::sparse::Cholesky;
@@ -522,4 +523,40 @@ fn bad_wind_data_is_rejected_with_key_path_value_range_and_unit() {
         matches!(&e, Error::Config { path, .. } if path == "wind.speeed"),
         "{e}"
     );
+}
+
+/// The largest |ΔF| between the contact forces of two runs, N.
+fn largest_force_difference_n(a: &RunOutput, b: &RunOutput) -> f64 {
+    a.contact_force_n[0]
+        .iter()
+        .zip(&b.contact_force_n[0])
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn one_pass_stepping_in_wind_follows_the_converged_run() {
+    // In wind the one-pass stepping takes its remainder and stability bound about the mean-wind
+    // equilibrium (where K_eff's tangent is taken) and lags the aerodynamic force's change over
+    // the update. The strongest Table 4 wind (30 m/s at 60°: the wires lifted and blown off, the
+    // head losing contact) must leave the contact force within a fraction of a newton of the
+    // converged stepping's at every step, with fewer residual checks.
+    // The full EN 50318:2002 case: its lag error grows over seconds (at the calm limit
+    // ρ < 0.81 it reached 1 N after 2.5 s and 51 N at 3.4 s).
+    let mut c = Config::from_toml(&data("en50318_2002")).unwrap();
+    c.wind = Some(wind("speed_m_s = 30.0\nattack_angle_deg = 60.0\nseed = 1"));
+    let mut converged = c.clone();
+    converged.simulation.stepping = Stepping::Converged;
+    let (a, b) = (run(&converged), run(&c));
+    let diff = largest_force_difference_n(&a, &b);
+    let checks = |o: &RunOutput| {
+        o.iterations.iter().map(|&i| f64::from(i)).sum::<f64>() / o.iterations.len() as f64
+    };
+    let (ia, ib) = (checks(&a), checks(&b));
+    assert!(diff < 0.5, "largest contact-force difference {diff} N");
+    assert!(
+        ib < ia,
+        "residual checks per step: converged {ia:.2}, one-pass {ib:.2}"
+    );
+    assert!(b.iterated_bar_steps > 0 && b.converged_steps == 0);
 }

@@ -72,7 +72,7 @@ fn check(s: &Structure, cases: u64) {
         .iter()
         .map(|c| c.abs())
         .collect();
-    let refs = s.reference_bars(&c);
+    let refs = s.reference_bars(&c, None);
     let mut slack_seen = 0;
     for case in 0..cases {
         let u = random(2 * case, n, 0.02);

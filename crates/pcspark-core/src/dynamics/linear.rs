@@ -25,42 +25,54 @@ use super::element::BarState;
 use super::integrator::State;
 use super::structure::Structure;
 
-/// One bar's linearisation at the static state: a dropper's, or a cable bar's iterated within
-/// a one-pass step ([`Remainder::iterate_bars`]).
+/// One bar's linearisation at the reference state u_r (the static state u_r = 0, or the
+/// mean-wind equilibrium of the exact cables' one-pass stepping in wind): a dropper's, or a
+/// cable bar's iterated within a one-pass step ([`Remainder::iterate_bars`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct BarBasis {
     /// Index of the bar in `Structure::bars`.
     bar: usize,
-    /// Static force on its second node, N.
+    /// Force on its second node at u_r, N.
     force0_n: [f64; 3],
-    /// Tangent block at the static state.
+    /// Tangent block at u_r (zero when slack there).
     block: [[f64; 3]; 3],
-    /// Static unit vector from the lower to the upper node.
+    /// Chord change at u_r, u_r,b − u_r,a, m.
+    shift_m: [f64; 3],
+    /// Unit vector from the lower to the upper node at u_r.
     direction: [f64; 3],
-    /// Axial stiffness E·A/L₀, N/m.
+    /// Axial stiffness E·A/L₀, N/m, when taut at u_r (its part of K_eff); 0 when slack there.
     axial_n_m: f64,
 }
 
 impl BarBasis {
-    /// The linearisation of bar `bar` of `s` at u = 0.
-    fn at_rest(s: &Structure, bar: usize) -> BarBasis {
+    /// The linearisation of bar `bar` of `s` at displacements `reference_u` (`None`: u = 0).
+    fn at(s: &Structure, bar: usize, reference_u: Option<&[f64]>) -> BarBasis {
         let b = &s.bars[bar];
-        let st = b.state(&s.coords[b.nodes[0]], &s.coords[b.nodes[1]]);
+        let [a, c] = b.nodes;
+        let (st, shift_m) = match reference_u {
+            Some(u) => (
+                bar_state(s, bar, u),
+                std::array::from_fn(|i| u[3 * c + i] - u[3 * a + i]),
+            ),
+            None => (b.state(&s.coords[a], &s.coords[c]), [0.0; 3]),
+        };
         BarBasis {
             bar,
             force0_n: force_vector(&st),
             block: b.tangent_block(&st),
+            shift_m,
             direction: st.n,
-            axial_n_m: b.ea_n / b.l0_m,
+            axial_n_m: if st.slack { 0.0 } else { b.ea_n / b.l0_m },
         }
     }
 
-    /// N(u) = f(u) − f(0) − K₀·(u_b − u_a) on the bar's second node, and whether it is slack.
+    /// N(u) = f(u) − f(u_r) − K_r·(u_b − u_a − (u_r,b − u_r,a)) on the bar's second node, and
+    /// whether it is slack.
     fn nonlinear(&self, s: &Structure, u: &[f64]) -> ([f64; 3], bool) {
         let st = bar_state(s, self.bar, u);
         let f = force_vector(&st);
         let [a, b] = s.bars[self.bar].nodes;
-        let du: [f64; 3] = std::array::from_fn(|i| u[3 * b + i] - u[3 * a + i]);
+        let du: [f64; 3] = std::array::from_fn(|i| u[3 * b + i] - u[3 * a + i] - self.shift_m[i]);
         let k = &self.block;
         let out = std::array::from_fn(|i| {
             f[i] - self.force0_n[i] - (k[i][0] * du[0] + k[i][1] * du[1] + k[i][2] * du[2])
@@ -244,14 +256,21 @@ pub struct Linearised {
 
 impl Linearised {
     /// Linearise `s` about u = 0; `dropper_bars` are the indices of the nonlinear bars and
-    /// `blocks` the tangent blocks of every bar at u = 0.
-    pub fn new(s: &Structure, dropper_bars: &[usize], blocks: &[[[f64; 3]; 3]]) -> Linearised {
+    /// `blocks` the tangent blocks of every bar at u = 0. The droppers' remainder is taken
+    /// about `dropper_reference_u` (`None`: u = 0), the state of K_eff's tangent; the linear
+    /// force ([`Self::set_forces`]) needs u = 0 (the exact cables use only the droppers).
+    pub fn new(
+        s: &Structure,
+        dropper_bars: &[usize],
+        blocks: &[[[f64; 3]; 3]],
+        dropper_reference_u: Option<&[f64]>,
+    ) -> Linearised {
         let zero = vec![0.0; s.dofs()];
         let mut static_force_n = vec![0.0; s.dofs()];
         s.add_internal_force(&zero, &mut static_force_n);
         let droppers = dropper_bars
             .iter()
-            .map(|&bar| BarBasis::at_rest(s, bar))
+            .map(|&bar| BarBasis::at(s, bar, dropper_reference_u))
             .collect();
         Linearised {
             force: if 2 * s.fixed.iter().filter(|&&f| !f).count() <= s.dofs() {
@@ -376,7 +395,8 @@ impl Remainder {
     pub fn prepare(&mut self, lin: &Linearised, s: &Structure, fixed: &[bool]) {
         self.terms.clear();
         for (k, d) in lin.droppers.iter().enumerate() {
-            if self.slack[k] {
+            // A dropper slack at K_eff's state has no stiffness there to take out.
+            if self.slack[k] && d.axial_n_m > 0.0 {
                 let [a, b] = s.bars[d.bar].nodes;
                 let n = d.direction;
                 let g = std::array::from_fn(|i| {
@@ -397,11 +417,17 @@ impl Remainder {
     }
 
     /// Iterate the cable bars `bars` of `s` within this step (none: the plain one-pass step),
-    /// their N recorded at `u`.
-    pub fn iterate_bars(&mut self, s: &Structure, bars: &[u32], u: &[f64]) {
+    /// linearised about `reference_u` (K_eff's state; `None`: u = 0), their N recorded at `u`.
+    pub fn iterate_bars(
+        &mut self,
+        s: &Structure,
+        bars: &[u32],
+        u: &[f64],
+        reference_u: Option<&[f64]>,
+    ) {
         self.iterated.clear();
         self.iterated.extend(bars.iter().map(|&bar| {
-            let basis = BarBasis::at_rest(s, bar as usize);
+            let basis = BarBasis::at(s, bar as usize, reference_u);
             (basis, basis.nonlinear(s, u).0)
         }));
     }

@@ -45,6 +45,10 @@ pub struct Model {
     one_pass: bool,
     /// The stability bound of the one-pass stepping with exact cables.
     lag_bound: LagBound,
+    /// The catenary displacements K_eff's tangent is taken at when not the static state (the
+    /// mean-wind equilibrium): the exact cables' one-pass remainder and stability bound are
+    /// taken about them.
+    one_pass_reference: Option<Vec<f64>>,
     k_eff: SymMatrix,
     newmark: Newmark,
     /// Initial height of every head (at q = 0), m.
@@ -114,8 +118,16 @@ impl Model {
             uplift,
             wind_load.as_deref(),
         )?;
+        let linear_cables = config.simulation.linearised_cables || config.simulation.vertical_plane;
+        // Linear cables are linearised about the calm static state, which their one-pass
+        // update needs K_eff to be taken at; in wind they iterate every step.
+        let one_pass = match aero {
+            None => linear_cables || config.simulation.stepping == Stepping::OnePass,
+            Some(_) => !linear_cables && config.simulation.stepping == Stepping::OnePass,
+        };
         // In wind, K_eff takes the catenary's tangent at the mean-wind equilibrium (blown-off
-        // wires, partly unloaded droppers), which the iterations then stay close to.
+        // wires, partly unloaded droppers), which the iterations then stay close to; the
+        // one-pass stepping's remainder and stability bound are taken about the same state.
         let k_state = aero.as_ref().map(|_| u_start.as_slice());
         let k_eff = system_matrices(
             &catenary,
@@ -128,12 +140,20 @@ impl Model {
         )?;
         let monitor_nodes = monitor_nodes(config, &catenary);
         let free = FreeDofs::new(&fixed);
-        let linear_cables = config.simulation.linearised_cables || config.simulation.vertical_plane;
-        let one_pass =
-            aero.is_none() && (linear_cables || config.simulation.stepping == Stepping::OnePass);
         let dropper_bars: Vec<usize> = catenary.droppers.iter().map(|d| d.bar).collect();
-        let linear = Linearised::new(&catenary.structure, &dropper_bars, &reference_blocks);
-        let lag_bound = LagBound::new(&catenary.structure, config.simulation.dt_s);
+        let one_pass_reference = k_state.filter(|_| !linear_cables);
+        let linear = Linearised::new(
+            &catenary.structure,
+            &dropper_bars,
+            &reference_blocks,
+            one_pass_reference,
+        );
+        let lag_bound = LagBound::new(
+            &catenary.structure,
+            config.simulation.dt_s,
+            one_pass_reference,
+        );
+        let one_pass_reference = one_pass_reference.map(<[f64]>::to_vec);
         Ok(Model {
             config: config.clone(),
             catenary,
@@ -147,6 +167,7 @@ impl Model {
             linear_cables,
             one_pass,
             lag_bound,
+            one_pass_reference,
             k_eff,
             newmark,
             head_z0_m,
@@ -357,34 +378,46 @@ impl Model {
 }
 
 /// The stability bound of the one-pass stepping with exact cables. It treats the change of the
-/// cables' tangent since the static state, K_t(u) − K₀, explicitly (at the predictor), like a
-/// central-difference step; for a bar rotated by φ from its static direction that change is
-/// (E·A/L₀)·(n nᵀ − n₀ n₀ᵀ), of norm (E·A/L₀)·sin φ, and its zig-zag mode on the node masses m
-/// has ω² = 4·(E·A/L₀)·sin φ/m. Central differences are stable for ω·Δt < 2, i.e. for
-/// ρ = (E·A/L₀)·sin φ·Δt²/m < 1 (measured: runs with max ρ ≤ 1.2 stay stable, runs at ρ ≈ 1.4–2.9
-/// for long grow without bound). A step is taken in one pass only while max ρ over the cable
-/// elements, from the last element pass, is below [`LagBound::LIMIT`]; otherwise it is iterated
-/// to convergence, which has no such bound.
+/// cables' tangent since the reference state (the static state, or the mean-wind equilibrium),
+/// K_t(u) − K_r, explicitly (at the predictor), like a central-difference step; for a bar rotated
+/// by φ from its reference direction that change is (E·A/L₀)·(n nᵀ − n_r n_rᵀ), of norm
+/// (E·A/L₀)·sin φ, and its zig-zag mode on the node masses m has ω² = 4·(E·A/L₀)·sin φ/m.
+/// Central differences are stable for ω·Δt < 2, i.e. for ρ = (E·A/L₀)·sin φ·Δt²/m < 1
+/// (measured: runs with max ρ ≤ 1.2 stay stable, runs at ρ ≈ 1.4–2.9 for long grow without
+/// bound). A step is taken in one pass while max ρ over the cable elements, from the last
+/// element pass, is below [`LagBound::limit`], the bars beyond it iterated within the step; with
+/// more than [`LagBound::max_iterated`] of them it is iterated to convergence, which has no such
+/// bound.
 #[derive(Debug, Clone, PartialEq)]
 struct LagBound {
     /// Per bar: its reference tangent and c = (E·A/L₀)·Δt²/m (c = 0 for the droppers, whose
     /// change is iterated), for [`Structure::add_dynamic_force`].
     bars: Vec<ReferenceBar>,
+    /// The largest ρ of a cable bar whose change is lagged.
+    limit: f64,
+    /// Most bars beyond `limit` that a one-pass step iterates.
+    max_iterated: usize,
 }
 
 impl LagBound {
-    /// The largest ρ of a cable bar whose change is lagged in a one-pass step (ω·Δt ≤ 1.8,
-    /// against the limit 2); the bars beyond it are iterated within the step.
-    const LIMIT: f64 = 0.81;
+    /// In calm air: ω·Δt ≤ 1.8 (against the limit 2) and at most 8 bars beyond. Measured: the
+    /// EN 50318:2018 run at 320 km/h has 1 to 4 bars beyond it in 7.8 % of its steps (the
+    /// contact wire's kink under the head); a run far outside the bound (h = 0.5 m, Δt = 2 ms)
+    /// 20 to 60 in nearly every step, where the lag of the many bars just below the bound is no
+    /// longer negligible (0.4 N on the max), so such steps are converged. A limit of 0.5 costs
+    /// the 2018 run 44 % more time.
+    const CALM: (f64, usize) = (0.81, 8);
 
-    /// Most bars beyond [`Self::LIMIT`] that a one-pass step iterates; with more the step is
-    /// iterated to convergence as a whole. Measured: the EN 50318:2018 run at 320 km/h has 1 to
-    /// 4 bars beyond it in 7.8 % of its steps (the contact wire's kink under the head), a run
-    /// far outside the bound (h = 0.5 m, Δt = 2 ms) 20 to 60 in nearly every step, where the
-    /// lag of the many bars just below the bound is no longer negligible (0.4 N on the max).
-    const MAX_ITERATED: usize = 8;
+    /// In wind: ω·Δt ≤ √2 and every bar beyond iterated. The turbulence drives the whole wire,
+    /// so many bars stay near the bound for long; lagged up to 0.81, their error grew to 51 N
+    /// on the contact force and +1.4 % on σ 5–20 Hz (2002 @ 300 km/h, W6), lagged up to 0.5
+    /// it stays below 0.15 N in W1–W6 (docs/dynamics.md, "One-pass stepping in wind").
+    const WIND: (f64, usize) = (0.5, usize::MAX);
 
-    fn new(s: &Structure, dt_s: f64) -> LagBound {
+    /// The bound of `s` at time step `dt_s`: the calm one (`wind_u = None`), or the wind one
+    /// with the bars' rotations measured from their directions at the mean-wind equilibrium
+    /// `wind_u`.
+    fn new(s: &Structure, dt_s: f64, wind_u: Option<&[f64]>) -> LagBound {
         let coef = s
             .bars
             .iter()
@@ -397,8 +430,15 @@ impl LagBound {
                 }
             })
             .collect::<Vec<f64>>();
+        let (limit, max_iterated) = if wind_u.is_some() {
+            Self::WIND
+        } else {
+            Self::CALM
+        };
         LagBound {
-            bars: s.reference_bars(&coef),
+            bars: s.reference_bars(&coef, wind_u),
+            limit,
+            max_iterated,
         }
     }
 }
@@ -692,7 +732,7 @@ pub struct RunOutput {
     /// Per monitored node: vertical displacement from the calm static state, m.
     pub monitor_vertical_m: Vec<Vec<f64>>,
     /// Steps of a one-pass run iterated to convergence instead, because more than
-    /// [`LagBound::MAX_ITERATED`] cable bars had rotated beyond the one-pass stability bound
+    /// [`LagBound::max_iterated`] cable bars had rotated beyond the one-pass stability bound
     /// (`simulation.stepping`).
     pub converged_steps: usize,
     /// Steps of a one-pass run whose few cable bars beyond the stability bound were iterated
@@ -810,7 +850,7 @@ impl<'m> Run<'m> {
     /// One Newmark step with modified-Newton iterations.
     pub fn step(&mut self) -> Result<()> {
         let m = self.model;
-        if m.one_pass && (self.rotation < LagBound::LIMIT || self.few_beyond()) {
+        if m.one_pass && (self.rotation < m.lag_bound.limit || self.few_beyond()) {
             self.step_one_pass()
         } else {
             if m.one_pass {
@@ -894,16 +934,18 @@ impl<'m> Run<'m> {
         // Cable bars beyond the stability bound are not lagged: their change over the updates
         // is iterated, as the droppers' is.
         self.beyond.clear();
-        if !m.linear_cables && pass.rotation >= LagBound::LIMIT {
+        if !m.linear_cables && pass.rotation >= m.lag_bound.limit {
             s.bars_beyond(
                 &m.lag_bound.bars,
                 &self.state.u,
-                LagBound::LIMIT,
+                m.lag_bound.limit,
                 &mut self.beyond,
             );
             self.output.iterated_bar_steps += 1;
         }
-        self.remainder.iterate_bars(s, &self.beyond, &self.state.u);
+        let reference = m.one_pass_reference.as_deref();
+        self.remainder
+            .iterate_bars(s, &self.beyond, &self.state.u, reference);
         let (ca, cv) = (nm.mass_coef(), nm.damping_coef());
         for iteration in 1..=m.config.simulation.max_iterations {
             if self.converged(t, worst)? {
@@ -938,7 +980,7 @@ impl<'m> Run<'m> {
         Err(not_converged(t, m))
     }
 
-    /// Whether at most [`LagBound::MAX_ITERATED`] cable bars are beyond the one-pass stability
+    /// Whether at most [`LagBound::max_iterated`] cable bars are beyond the one-pass stability
     /// bound in the current state.
     fn few_beyond(&mut self) -> bool {
         let m = self.model;
@@ -946,10 +988,10 @@ impl<'m> Run<'m> {
         s.bars_beyond(
             &m.lag_bound.bars,
             &self.state.u,
-            LagBound::LIMIT,
+            m.lag_bound.limit,
             &mut self.beyond,
         );
-        self.beyond.len() <= LagBound::MAX_ITERATED
+        self.beyond.len() <= m.lag_bound.max_iterated
     }
 
     /// Save the state as the previous one and advance the time; returns the new time, s.

@@ -24,10 +24,10 @@ pub struct ReferenceBar {
     geometric_n_m: f64,
     /// (k_m − k_g)/|d₀|², N/m³.
     material_excess_n_m3: f64,
-    /// c².
-    c2: f64,
-    /// c²/|d₀|², 1/m².
-    c2_per_l2: f64,
+    /// c·n_r, n_r the bar's unit direction in the stability measure's reference state (the
+    /// state K_eff's tangent is taken at: d₀'s direction in calm air, the mean-wind
+    /// equilibrium's in wind).
+    stability: [f64; 3],
     /// At the first bar of a chain (bars i..i+len, not tension-only, nodes [a + k, a + k + 1]
     /// for bar i + k): len; 0 for every other bar.
     chain_len: usize,
@@ -36,7 +36,7 @@ pub struct ReferenceBar {
 impl ReferenceBar {
     /// The force on the bar's second node (minus that on its first) for the changes
     /// `du` = u_b − u_a, `dv` = v_b − v_a of its chord: the exact N·n + β·K₀·dv. With
-    /// c²·sin²φ (φ the rotation from d₀: sin²φ = 1 − (n·d₀)²/|d₀|²) and whether it is slack.
+    /// c²·sin²φ (φ the rotation from n_r: sin²φ = 1 − (n·n_r)²) and whether it is slack.
     #[inline(always)]
     fn force(
         &self,
@@ -58,12 +58,19 @@ impl ReferenceBar {
         (f, rotation2, a.slack)
     }
 
-    /// c²·sin²φ for the chord `d` of length 1/`inv_l`.
+    /// c²·sin²φ = c² − (c·n_r·n)² for the chord `d` of length 1/`inv_l`.
     #[inline(always)]
     fn rotation2(&self, d: &[f64; 3], inv_l: f64) -> f64 {
-        let d0 = self.chord_m;
-        let dot = (d0[0] * d[0] + d0[1] * d[1] + d0[2] * d[2]) * inv_l;
-        self.c2 - self.c2_per_l2 * dot * dot
+        let s = self.stability;
+        let dot = (s[0] * d[0] + s[1] * d[1] + s[2] * d[2]) * inv_l;
+        self.c2() - dot * dot
+    }
+
+    /// c².
+    #[inline(always)]
+    fn c2(&self) -> f64 {
+        let s = self.stability;
+        s[0] * s[0] + s[1] * s[1] + s[2] * s[2]
     }
 }
 
@@ -155,8 +162,9 @@ impl Structure {
     }
 
     /// The per-bar constants of [`Self::add_dynamic_force`] at the reference state, with the
-    /// stability-measure coefficient `c[bar]`.
-    pub fn reference_bars(&self, c: &[f64]) -> Vec<ReferenceBar> {
+    /// stability-measure coefficient `c[bar]` and its directions at displacements `stability_u`
+    /// (`None`: at the reference state).
+    pub fn reference_bars(&self, c: &[f64], stability_u: Option<&[f64]>) -> Vec<ReferenceBar> {
         assert_eq!(c.len(), self.bars.len(), "one coefficient per bar");
         let mut refs: Vec<ReferenceBar> = self
             .bars
@@ -166,15 +174,23 @@ impl Structure {
                 let [xa, xb] = bar.nodes.map(|n| self.coords[n]);
                 let s = bar.state(&xa, &xb);
                 let [material, geometric] = bar.tangent_stiffness(&s);
-                let l2 = s.l_m * s.l_m;
+                let n_r = match stability_u {
+                    Some(u) => {
+                        bar.state(
+                            &self.position(u, bar.nodes[0]),
+                            &self.position(u, bar.nodes[1]),
+                        )
+                        .n
+                    }
+                    None => s.n,
+                };
                 ReferenceBar {
                     chord_m: std::array::from_fn(|i| xb[i] - xa[i]),
                     l0_m: bar.l0_m,
                     material_n_m: bar.ea_n / bar.l0_m,
                     geometric_n_m: geometric,
-                    material_excess_n_m3: (material - geometric) / l2,
-                    c2: c * c,
-                    c2_per_l2: c * c / l2,
+                    material_excess_n_m3: (material - geometric) / (s.l_m * s.l_m),
+                    stability: n_r.map(|n| c * n),
                     chain_len: 0,
                 }
             })
@@ -262,7 +278,7 @@ impl Structure {
     pub fn bars_beyond(&self, refs: &[ReferenceBar], u: &[f64], limit: f64, out: &mut Vec<u32>) {
         out.clear();
         for (i, (r, bar)) in refs.iter().zip(&self.bars).enumerate() {
-            if r.c2 < limit * limit {
+            if r.c2() < limit * limit {
                 continue;
             }
             let [a, b] = bar.nodes;
