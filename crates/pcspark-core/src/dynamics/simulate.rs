@@ -981,9 +981,12 @@ impl<'m> Run<'m> {
     }
 
     /// Whether at most [`LagBound::max_iterated`] cable bars are beyond the one-pass stability
-    /// bound in the current state.
+    /// bound in the current state (without counting them when there is no such limit).
     fn few_beyond(&mut self) -> bool {
         let m = self.model;
+        if m.lag_bound.max_iterated == usize::MAX {
+            return true;
+        }
         let s = &m.catenary.structure;
         s.bars_beyond(
             &m.lag_bound.bars,
