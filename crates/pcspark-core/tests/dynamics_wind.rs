@@ -541,8 +541,8 @@ fn one_pass_stepping_in_wind_follows_the_converged_run() {
     // the update. The strongest Table 4 wind (30 m/s at 60°: the wires lifted and blown off, the
     // head losing contact) must leave the contact force within a fraction of a newton of the
     // converged stepping's at every step, with fewer residual checks.
-    // The full EN 50318:2002 case: its lag error grows over seconds (at the calm limit
-    // ρ < 0.81 it reached 1 N after 2.5 s and 51 N at 3.4 s).
+    // The full EN 50318:2002 case: the lag error grows over seconds (at the calm limit
+    // ρ < 0.81, every bar beyond it iterated, it reached 51 N).
     let mut c = Config::from_toml(&data("en50318_2002")).unwrap();
     c.wind = Some(wind("speed_m_s = 30.0\nattack_angle_deg = 60.0\nseed = 1"));
     let mut converged = c.clone();
