@@ -11,6 +11,7 @@ tests in tests/test_hardening.py.
 
 from __future__ import annotations
 
+import functools
 import math
 import re
 
@@ -345,3 +346,38 @@ def test_cli_static_and_grid_with_corrupted_toml(tmp_path_factory, data):
     path = tmp_path_factory.mktemp("t") / "c.toml"
     path.write_text(data.draw(st.sampled_from([text, text[:cut], "# only a comment\n", ""])))
     _cli([data.draw(st.sampled_from(["static", "grid"])), path])
+
+
+def _closing(figure):
+    """``figure(**kwargs)`` with the figure closed (the fuzz makes many)."""
+    import matplotlib.pyplot as plt
+
+    def call(**kwargs):
+        plt.close(figure(**kwargs))
+
+    return call
+
+
+@SLOW_FUZZ
+@given(st.data())
+def test_plot_arguments(data):
+    from pcspark import plot
+
+    spark = pcspark.spark_rate(_FORCE, _CURRENT, repetitions=2)
+    fuzz_kwargs(_closing(plot.spark_run_figure), dict(result=spark, time_s=np.arange(200) * 1e-3, repetition=1), data)
+    table = pl.DataFrame({"a_mm": [0.5, 1.0], "material": ["cu", "cusn"], "eta": [0.1, 0.2],
+                          "eta_ci_low": [0.09, 0.19], "eta_ci_high": [0.11, 0.21]})
+    fuzz_kwargs(_closing(plot.eta_vs_parameter_figure), dict(table=table, parameter="a_mm", group="material", paper={0.5: 0.1}),
+                data, names={"paper": "paper"})
+    fuzz_kwargs(_closing(plot.location_map_figure), dict(location_eta=[0.01, 0.02], span_m=60.0, droppers_m=[5.0, 55.0], label="x"),
+                data)
+    series = pl.DataFrame({"time_s": [0.0, 1.0], "current_a": [1.0, 2.0], "current_rms_a": [1.0, 2.0], "speed_m_s": [0.0, 1.0]})
+    states = pl.DataFrame({"name": ["T1"], "start_s": [0.0], "duration_s": [1.0]})
+    run = grid.GridRun(series, states, 1.0, 1.0, 0.5, 0.0)
+    fuzz_kwargs(_closing(plot.grid_current_figure), dict(run=run, max_points=100), data)
+    fuzz_kwargs(_closing(plot.contact_force_figure), dict(result=_tiny_run(), speed_kmh=300.0), data)
+
+
+@functools.cache
+def _tiny_run():
+    return pcspark.simulate("en50318_2018", 300.0, overrides=TINY)

@@ -6,8 +6,37 @@ from __future__ import annotations
 import matplotlib
 
 matplotlib.use("Agg", force=False)
+import math  # noqa: E402
+from collections.abc import Mapping  # noqa: E402
+
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+from ._arrays import integer, positive, real, series, text  # noqa: E402
+from .errors import ParameterError, ShapeError  # noqa: E402
+
+
+def _finite_series(name: str, values, unit: str) -> np.ndarray:
+    """A 1-D float64 array of finite values, else an error naming ``name``."""
+    x = series(name, values)
+    bad = ~np.isfinite(x)
+    if bad.any():
+        raise ParameterError(f"{name}[{int(np.argmax(bad))}] = {x[bad][0]} {unit} is out of range: allowed finite values in {unit}")
+    return x
+
+
+def _instance(name: str, value, kind: type):
+    """``value`` must be a ``kind`` (the result object a figure is drawn from)."""
+    if not isinstance(value, kind):
+        raise ShapeError(f"{name} must be a {kind.__name__}, got {type(value).__name__}")
+    return value
+
+
+def _column(name: str, value, table) -> str:
+    """``value``: the name of a column of ``table``."""
+    if text(name, value) not in table.columns:
+        raise ParameterError(f"{name} = {value!r} is not a column of the table: allowed {table.columns}")
+    return value
 
 
 def voltage_margin_figure(margin):
@@ -27,8 +56,12 @@ def voltage_margin_figure(margin):
 
 def spark_run_figure(result, time_s=None, repetition=None):
     """Force, current and the spark events of one repetition over time."""
-    trace = result.trace(repetition)
-    t = np.arange(result.steps) if time_s is None else np.asarray(time_s)
+    from .spark import SparkRateResult
+
+    trace = _instance("result", result, SparkRateResult).trace(repetition)
+    t = np.arange(result.steps) if time_s is None else _finite_series("time_s", time_s, "s")
+    if t.size != result.steps:
+        raise ShapeError(f"time_s has {t.size} values: the run has {result.steps} steps")
     spark = trace["spark"].to_numpy()
     loss = trace["contact_loss"].to_numpy()
     fig, (a1, a2) = plt.subplots(2, 1, sharex=True, figsize=(8, 5))
@@ -51,6 +84,10 @@ def grid_current_figure(run, max_points: int = 200_000):
     The instantaneous 50 Hz waveform is drawn thinned to at most ``max_points`` points (its
     envelope shape survives), the RMS envelope on top, the train speed on a second axis.
     """
+    from .grid import GridRun
+
+    _instance("run", run, GridRun)
+    max_points = integer("max_points", max_points, 1)
     s = run.series
     t = s["time_s"].to_numpy()
     stride = max(1, len(t) // max_points)
@@ -82,8 +119,11 @@ __all__ = ["voltage_margin_figure", "spark_run_figure", "grid_current_figure"]
 
 def contact_force_figure(result, speed_kmh=None):
     """Contact force of every pantograph over position: raw and 20 Hz low-pass, window shaded."""
-    from .dynamics import low_pass
+    from .dynamics import DynamicsResult, low_pass
 
+    _instance("result", result, DynamicsResult)
+    if speed_kmh is not None and not math.isfinite(real("speed_kmh", speed_kmh, "km/h")):
+        raise ParameterError(f"speed_kmh = {speed_kmh} km/h is out of range: allowed finite values in km/h")
     fig, ax = plt.subplots(figsize=(9, 4))
     fs = 1.0 / result.info["dt_s"]
     for p in range(len(result.stats)):
@@ -179,6 +219,16 @@ __all__ += [
 def eta_vs_parameter_figure(table, parameter: str, *, group: str | None = None, paper=None):
     """η with its confidence interval against one varied parameter of a study table, one line per
     value of ``group``; ``paper`` an optional {value: η} of the paper's results."""
+    import polars as pl
+
+    _instance("table", table, pl.DataFrame)
+    parameter = _column("parameter", parameter, table)
+    if group is not None:
+        group = _column("group", group, table)
+    if paper is not None:
+        if not isinstance(paper, Mapping):
+            raise ShapeError(f"paper must be a mapping {{value: η}}, got {type(paper).__name__}")
+        _finite_series("paper values", list(paper.values()), "-")
     fig, ax = plt.subplots(figsize=(6.5, 4))
     groups = [(None, table)] if group is None else [(g, table.filter(table[group] == g)) for g in table[group].unique(maintain_order=True)]
     for g, t in groups:
@@ -205,7 +255,12 @@ def eta_vs_parameter_figure(table, parameter: str, *, group: str | None = None, 
 
 def location_map_figure(location_eta, span_m: float, droppers_m, *, label: str = ""):
     """η per position in the span (bins sum to η) with the droppers and supports marked."""
-    loc = np.asarray(location_eta, float)
+    loc = _finite_series("location_eta", location_eta, "-")
+    if loc.size == 0:
+        raise ShapeError("location_eta is empty: it needs at least one bin")
+    span_m = positive("span_m", span_m, "m")
+    droppers_m = _finite_series("droppers_m", droppers_m, "m")
+    label = text("label", label)
     width = span_m / loc.size
     fig, ax = plt.subplots(figsize=(7, 3.5))
     ax.bar((np.arange(loc.size) + 0.5) * width, loc, width=width * 0.95, color="tab:blue", label=f"η per {width:.2g} m bin (Σ = {loc.sum():.4g})")
