@@ -41,15 +41,14 @@ fn norm(x: &[f64]) -> f64 {
     x.iter().map(|a| a * a).sum::<f64>().sqrt()
 }
 
-/// max over the bars of c·sin φ, sin φ = |n × n₀|, from the bars' states at X and X + u.
-fn rotation_measure(s: &Structure, u: &[f64], c: &[f64]) -> f64 {
-    let zero = vec![0.0; s.dofs()];
+/// Per bar c·sin φ, sin φ = |n × n_r|, from the bars' states at X + u_r and X + u.
+fn rotations(s: &Structure, u: &[f64], u_r: &[f64], c: &[f64]) -> Vec<f64> {
     s.bars
         .iter()
         .zip(c)
         .map(|(bar, &c)| {
             let [a, b] = bar.nodes;
-            let n0 = bar.state(&s.position(&zero, a), &s.position(&zero, b)).n;
+            let n0 = bar.state(&s.position(u_r, a), &s.position(u_r, b)).n;
             let n = bar.state(&s.position(u, a), &s.position(u, b)).n;
             let cross = [
                 n[1] * n0[2] - n[2] * n0[1],
@@ -58,12 +57,23 @@ fn rotation_measure(s: &Structure, u: &[f64], c: &[f64]) -> f64 {
             ];
             c * norm(&cross)
         })
-        .fold(0.0, f64::max)
+        .collect()
 }
 
 /// Relative difference of the pass and the reference, and the slack count, over `cases`
-/// random states (displacements up to 20 mm, velocities up to 0.5 m/s: some droppers slack).
+/// random states (displacements up to 20 mm, velocities up to 0.5 m/s: some droppers slack),
+/// with the stability measure's directions at the reference state and at a displaced state
+/// (as in wind: the forces are the same, the rotations measured from the displaced bars).
 fn check(s: &Structure, cases: u64) {
+    let n = s.dofs();
+    let zero = vec![0.0; n];
+    let displaced = random(7, n, 0.05);
+    for u_r in [&zero, &displaced] {
+        check_with_stability_at(s, cases, u_r);
+    }
+}
+
+fn check_with_stability_at(s: &Structure, cases: u64, u_r: &[f64]) {
     let n = s.dofs();
     let zero = vec![0.0; n];
     let blocks = s.tangent_blocks(&zero);
@@ -72,7 +82,8 @@ fn check(s: &Structure, cases: u64) {
         .iter()
         .map(|c| c.abs())
         .collect();
-    let refs = s.reference_bars(&c, None);
+    let at_rest = u_r.iter().all(|&x| x == 0.0);
+    let refs = s.reference_bars(&c, (!at_rest).then_some(u_r));
     let mut slack_seen = 0;
     for case in 0..cases {
         let u = random(2 * case, n, 0.02);
@@ -90,11 +101,22 @@ fn check(s: &Structure, cases: u64) {
             "case {case}: relative difference {error:.2e}"
         );
         assert_eq!(slack, slack_reference, "case {case}: slack bars");
-        let rotation_reference = rotation_measure(s, &u, &c);
+        let per_bar = rotations(s, &u, u_r, &c);
+        let rotation_reference = per_bar.iter().copied().fold(0.0, f64::max);
         assert!(
             (rotation - rotation_reference).abs() < 1e-9 * rotation_reference.max(1e-3),
             "case {case}: rotation measure {rotation} vs {rotation_reference}"
         );
+        // The bars beyond a limit, as the one-pass step iterates them (none at the limit's
+        // edge: the random c keep every bar away from it).
+        let limit = 0.5 * rotation_reference;
+        let mut beyond = Vec::new();
+        s.bars_beyond(&refs, &u, limit, &mut beyond);
+        let expected: Vec<u32> = (0..per_bar.len() as u32)
+            .filter(|&i| per_bar[i as usize] >= limit)
+            .collect();
+        assert!(!expected.is_empty());
+        assert_eq!(beyond, expected, "case {case}: bars beyond {limit}");
         slack_seen += slack;
     }
     assert!(slack_seen > 0, "the states slacken some droppers");

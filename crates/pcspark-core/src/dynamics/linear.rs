@@ -514,6 +514,55 @@ mod tests {
     use crate::dynamics::Config;
     use crate::dynamics::catenary::Catenary;
 
+    /// A bar's linearisation about a displaced reference state u_r (the mean-wind equilibrium
+    /// of a one-pass run in wind): N(u_r) = 0 and N second order about u_r (halving the
+    /// offset quarters N), the same as about u = 0 when u_r = 0, and a dropper slack at u_r
+    /// has no stiffness in the basis (coarse 3-span 2002 catenary: every dropper and the
+    /// first contact-wire bar).
+    #[test]
+    fn bar_basis_is_a_tangent_linearisation_about_its_reference_state() {
+        let text = include_str!("../../../../python/pcspark/data/en50318_2002.toml");
+        let mut cat = Config::from_toml(text).unwrap().catenary;
+        cat.spans = 3;
+        let catenary = Catenary::build(&cat, 1.0).unwrap();
+        let s = &catenary.structure;
+        let n = s.dofs();
+        let wave = |c: f64, amplitude: f64| -> Vec<f64> {
+            (0..n).map(|i| amplitude * (c * i as f64).sin()).collect()
+        };
+        let (u_r, delta) = (wave(0.29, 0.03), wave(0.71, 1e-3));
+        let bars: Vec<usize> = catenary.droppers.iter().map(|d| d.bar).chain([0]).collect();
+        let size = |f: [f64; 3]| f.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let mut taut_checked = 0;
+        for &bar in &bars {
+            let basis = BarBasis::at(s, bar, Some(&u_r));
+            let (at_ref, slack) = basis.nonlinear(s, &u_r);
+            assert!(size(at_ref) < 1e-9, "bar {bar}: N(u_r) = {at_ref:?}");
+            if slack {
+                assert_eq!(basis.axial_n_m, 0.0, "bar {bar}: slack at u_r");
+                continue;
+            }
+            let offset =
+                |e: f64| -> Vec<f64> { u_r.iter().zip(&delta).map(|(a, d)| a + e * d).collect() };
+            let (big, small) = (
+                basis.nonlinear(s, &offset(1.0)).0,
+                basis.nonlinear(s, &offset(0.5)).0,
+            );
+            let ratio = size(big) / size(small);
+            assert!(
+                (3.5..4.5).contains(&ratio),
+                "bar {bar}: N ratio {ratio} for halved offsets"
+            );
+            taut_checked += 1;
+            let zero = vec![0.0; n];
+            assert_eq!(
+                BarBasis::at(s, bar, Some(&zero)),
+                BarBasis::at(s, bar, None)
+            );
+        }
+        assert!(taut_checked > 3, "taut bars checked: {taut_checked}");
+    }
+
     /// The compact evaluation over the free degrees of freedom,
     /// M·(a + α·v) − f_ext + f_int(0) + K₀·(u + β·v), equals the straightforward one (the dense
     /// inertia loop, the exact internal force at u = 0 and the element loop over every bar's
