@@ -84,7 +84,13 @@ def wind_field(
     cutoff_hz: float = 5.0,
     seed: int = 0,
 ) -> WindField:
-    """Generate the turbulent wind at ``positions_m`` (m along the track) for ``duration_s``."""
+    """Generate the turbulent wind at ``positions_m`` (m along the track) for ``duration_s``.
+
+    The general spectral representation (Shinozuka & Deodatis: the cross-spectral matrix of
+    the given points Cholesky-factored at each frequency), for any set of positions. A dynamics
+    run with ``[wind]`` draws its field with the FFT form of the same method on an equally
+    spaced coarse grid and interpolates it to the wire nodes (``docs/dynamics.md``); both have
+    the same spectra and coherence, but a seed does not give the same series in the two."""
     x = series("positions_m", positions_m)
     args = _conditions(conditions)._core_args()
     duration_s = positive("duration_s", duration_s, "s")
