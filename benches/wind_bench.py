@@ -1,8 +1,10 @@
 """Wall-time overhead of wind on a run (issue 7: at most +30 %, field generation included):
 the same catenary and speed in calm air and in the paper's W6 (30 m/s, 60°), same process,
 alternating, best of --repeat, process CPU time (wall time too). Not a test: prints the ratio.
+``--stepping``: the default one-pass stepping, or ``converged`` (the stepping of issue 7, whose
+target the ratio was set for).
 
-    python benches/wind_bench.py [--config en50318_2002] [--speed-kmh 300] [--repeat 2]
+    python benches/wind_bench.py [--config en50318_2002] [--speed-kmh 300] [--repeat 2] [--stepping converged]
 """
 
 from __future__ import annotations
@@ -28,17 +30,21 @@ def main() -> None:
     ap.add_argument("--speed-kmh", type=float, default=300.0)
     ap.add_argument("--repeat", type=int, default=2)
     ap.add_argument("--condition", default="W6")
+    ap.add_argument("--stepping", choices=["one-pass", "converged"], default="one-pass")
     args = ap.parse_args()
+    stepping = {"simulation": {"stepping": args.stepping}}
     calm, windy = [], []
     for _ in range(args.repeat):
-        calm.append(wall(args.config, args.speed_kmh, None))
-        windy.append(wall(args.config, args.speed_kmh, wind_overrides(args.condition)))
+        calm.append(wall(args.config, args.speed_kmh, stepping))
+        windy.append(wall(args.config, args.speed_kmh, {**wind_overrides(args.condition), **stepping}))
     (c, _, ic), (w, _, iw) = min(calm), min(windy)
-    print(f"{args.config} at {args.speed_kmh:g} km/h, CPU time: calm {c:.2f} s, {args.condition} {w:.2f} s (best of {args.repeat})")
+    print(f"{args.config} at {args.speed_kmh:g} km/h, {args.stepping} stepping, CPU time: calm {c:.2f} s, "
+          f"{args.condition} {w:.2f} s (best of {args.repeat})")
     for label, runs in (("calm", calm), (args.condition, windy)):
         print(f"  {label}: CPU {', '.join(f'{x[0]:.2f}' for x in runs)} s; wall {', '.join(f'{x[1]:.2f}' for x in runs)} s")
     print(f"iterations per step: calm {ic:.3f}, wind {iw:.3f} (ratio {iw / ic:.3f})")
-    print(f"wind overhead (CPU): {100 * (w / c - 1):+.1f} % (target <= +30 %); per iteration {100 * (w / iw / (c / ic) - 1):+.1f} %")
+    target = " (issue 7's target, set for this stepping: <= +30 %)" if args.stepping == "converged" else ""
+    print(f"wind overhead (CPU): {100 * (w / c - 1):+.1f} %{target}; per iteration {100 * (w / iw / (c / ic) - 1):+.1f} %")
 
 
 if __name__ == "__main__":
