@@ -560,3 +560,36 @@ fn one_pass_stepping_in_wind_follows_the_converged_run() {
     );
     assert!(b.iterated_bar_steps > 0 && b.converged_steps == 0);
 }
+
+#[test]
+fn linear_cables_in_wind_take_one_pass_and_follow_the_converged_run() {
+    // Linear cables are linear about the calm static state, so their one-pass update is exact
+    // apart from the aerodynamic force's change over the update beyond the mean wind's damping
+    // that K_eff holds, which is lagged. Against the converged stepping at a tight tolerance the
+    // contact force must stay within 0.2 N at every step (observed, coarse numerics: 0.07 N in
+    // the vertical plane, 0.10 N with linearised cables; without the aerodynamic damping in K_eff
+    // 0.25 and 0.74 N), with about two residual checks per step.
+    for (vertical_plane, linearised_cables) in [(true, false), (false, true)] {
+        let mut c = short_2002(5);
+        c.simulation.vertical_plane = vertical_plane;
+        c.simulation.linearised_cables = linearised_cables;
+        c.wind = Some(wind("speed_m_s = 30.0\nattack_angle_deg = 60.0\nseed = 1"));
+        let mut converged = c.clone();
+        converged.simulation.stepping = Stepping::Converged;
+        converged.simulation.tolerance_n = 1e-4;
+        let (a, b) = (run(&converged), run(&c));
+        let diff = largest_force_difference_n(&a, &b);
+        let checks = |o: &RunOutput| {
+            o.iterations.iter().map(|&i| f64::from(i)).sum::<f64>() / o.iterations.len() as f64
+        };
+        let (ia, ib) = (checks(&a), checks(&b));
+        assert!(
+            diff < 0.2,
+            "vertical plane {vertical_plane}: largest contact-force difference {diff} N"
+        );
+        assert!(
+            ib < ia - 0.5,
+            "vertical plane {vertical_plane}: residual checks per step: converged {ia:.2}, one-pass {ib:.2}"
+        );
+    }
+}

@@ -229,6 +229,39 @@ impl AeroLoad {
         }
     }
 
+    /// The aerodynamic damping of the mean wind: per loaded node, the symmetric part of
+    /// ∂F/∂v_r (the force's change with the relative flow, which the wire's velocity lowers) at
+    /// the mean flow U·(cos θ_A, sin θ_A), times the node's wire length, as (dof, dof, N·s/m)
+    /// triplets on the lateral and vertical DOFs. For constant C_D and C_L = 0 it is
+    /// ½ρD·C_D·U·(I + n nᵀ): ρ·U·D·C_D along the wind and half that across it. K_eff takes it in
+    /// so that a step's update includes it (its remainder, the gusts' and the lift's part, is
+    /// small); ∂F/∂v_r by central differences of the force law.
+    pub fn damping_triplets(&self) -> Vec<(usize, usize, f64)> {
+        let u = self.speed_m_s;
+        let (vy, vz) = (u * self.along[0], u * self.along[1]);
+        let h = 1e-6 * u.max(1.0);
+        let mut out = Vec::with_capacity(4 * self.nodes.len());
+        for n in &self.nodes {
+            let wire = &self.wires[n.wire];
+            let dy = |sign: f64| wire.force_n_m(vy + sign * h, vz);
+            let dz = |sign: f64| wire.force_n_m(vy, vz + sign * h);
+            let (py, my, pz, mz) = (dy(1.0), dy(-1.0), dz(1.0), dz(-1.0));
+            let a = [
+                [(py.0 - my.0) / (2.0 * h), (pz.0 - mz.0) / (2.0 * h)],
+                [(py.1 - my.1) / (2.0 * h), (pz.1 - mz.1) / (2.0 * h)],
+            ];
+            let off = 0.5 * (a[0][1] + a[1][0]);
+            let c = [[a[0][0], off], [off, a[1][1]]];
+            let dofs = [3 * n.node + 1, 3 * n.node + 2];
+            for (i, row) in c.iter().enumerate() {
+                for (j, &v) in row.iter().enumerate() {
+                    out.push((dofs[i], dofs[j], v * n.length_m));
+                }
+            }
+        }
+        out
+    }
+
     /// The nodal mean-wind load (wire at rest, no turbulence), N per degree of freedom.
     pub fn mean_load_n(&self, dofs: usize) -> Vec<f64> {
         let mut out = vec![0.0; dofs];
@@ -248,6 +281,47 @@ mod tests {
         assert_eq!(t.at(1.0), 0.8);
         assert!((t.at(5f64.to_radians()) - 1.0).abs() < 1e-12);
         assert!((t.at(-5f64.to_radians()) - 1.1).abs() < 1e-12);
+    }
+
+    /// With constant C_D and no lift the damping block of a node is ½ρD·C_D·U·(I + n nᵀ)·l
+    /// (closed form: ρUDC_D along the mean wind, half across it), symmetric.
+    #[test]
+    fn damping_is_the_closed_form_for_drag() {
+        let (rho, d, cd, u, theta) = (1.225, 0.014, 1.2, 25.0, 0.5f64);
+        let (sin, cos) = theta.sin_cos();
+        let load = AeroLoad {
+            nodes: vec![Node {
+                node: 4,
+                wire: 0,
+                length_m: 0.25,
+                grid: GridPoint {
+                    index: 0,
+                    weight: 0.0,
+                },
+            }],
+            wires: vec![Wire {
+                half_rho_d: 0.5 * rho * d,
+                drag: Table::new(&[[0.0, cd]]),
+                lift: Table::new(&[[0.0, 0.0]]),
+            }],
+            speed_m_s: u,
+            along: [cos, sin],
+            normal: [-sin, cos],
+            ramp_s: 1.0,
+            field: None,
+        };
+        let c = load.damping_triplets();
+        let n = [cos, sin];
+        let scale = 0.5 * rho * d * cd * u * 0.25;
+        for &(i, j, v) in &c {
+            let (a, b) = (i - 13, j - 13);
+            let expected = scale * (f64::from(u8::from(a == b)) + n[a] * n[b]);
+            assert!(
+                (v - expected).abs() < 1e-7 * scale,
+                "({i}, {j}): {v} vs {expected}"
+            );
+        }
+        assert_eq!(c.len(), 4);
     }
 
     /// Drag along the relative flow, lift turned by +90°: magnitude ½ρD|V|²·√(C_D² + C_L²).

@@ -223,14 +223,15 @@ pub struct SimulationConfig {
     /// evaluates them once per step, at the predictor, and carries their change over the step's
     /// update into the next step's residual (contact and droppers are still iterated to the
     /// tolerance, [`super::linear`]); `"converged"` (the reference) re-evaluates the whole
-    /// residual after every update until it is within the tolerance. Linear cables (the
-    /// linearised and the vertical-plane models) need one pass either way; a run in wind
-    /// always iterates to convergence.
+    /// residual after every update until it is within the tolerance. With linear cables (the
+    /// linearised and the vertical-plane models) the one pass is exact apart from the wind's
+    /// aerodynamic damping, whose change over a step's update is lagged; in wind the exact
+    /// cables' one pass is taken about the mean-wind equilibrium (docs/dynamics.md).
     #[serde(default)]
     pub stepping: Stepping,
 }
 
-/// The modified-Newton stepping of the exact cables ([`SimulationConfig::stepping`]).
+/// The modified-Newton stepping ([`SimulationConfig::stepping`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Stepping {

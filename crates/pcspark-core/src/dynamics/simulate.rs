@@ -119,16 +119,16 @@ impl Model {
             wind_load.as_deref(),
         )?;
         let linear_cables = config.simulation.linearised_cables || config.simulation.vertical_plane;
-        // Linear cables are linearised about the calm static state, which their one-pass
-        // update needs K_eff to be taken at; in wind they iterate every step.
-        let one_pass = match aero {
-            None => linear_cables || config.simulation.stepping == Stepping::OnePass,
-            Some(_) => !linear_cables && config.simulation.stepping == Stepping::OnePass,
-        };
-        // In wind, K_eff takes the catenary's tangent at the mean-wind equilibrium (blown-off
-        // wires, partly unloaded droppers), which the iterations then stay close to; the
-        // one-pass stepping's remainder and stability bound are taken about the same state.
-        let k_state = aero.as_ref().map(|_| u_start.as_slice());
+        let one_pass = config.simulation.stepping == Stepping::OnePass;
+        // With exact cables in wind, K_eff takes the catenary's tangent at the mean-wind
+        // equilibrium (blown-off wires, partly unloaded droppers), which the iterations then
+        // stay close to; the one-pass stepping's remainder and stability bound are taken about
+        // the same state. Linear cables are linear about the calm static state, whose K₀ their
+        // one-pass update needs in K_eff (the droppers slack in the mean wind are Woodbury terms).
+        let k_state = aero
+            .as_ref()
+            .filter(|_| !linear_cables)
+            .map(|_| u_start.as_slice());
         let k_eff = system_matrices(
             &catenary,
             &pantographs,
@@ -137,11 +137,12 @@ impl Model {
             config,
             newmark,
             k_state,
+            aero.as_ref(),
         )?;
         let monitor_nodes = monitor_nodes(config, &catenary);
         let free = FreeDofs::new(&fixed);
         let dropper_bars: Vec<usize> = catenary.droppers.iter().map(|d| d.bar).collect();
-        let one_pass_reference = k_state.filter(|_| !linear_cables);
+        let one_pass_reference = k_state;
         let linear = Linearised::new(
             &catenary.structure,
             &dropper_bars,
@@ -658,9 +659,11 @@ fn check_time_step(config: &Config) -> Result<()> {
     Ok(())
 }
 
-/// K_eff = M/(β·Δt²) + γ/(β·Δt)·C + K_t with C the Rayleigh damping α·M + β·K₀ of the catenary
-/// plus the pantograph dampers; K_t = K₀ (the tangent at the static state) unless `k_state`
-/// gives the catenary displacements to take the tangent at.
+/// K_eff = M/(β·Δt²) + γ/(β·Δt)·C + K_t with C the Rayleigh damping α·M + β·K₀ of the catenary,
+/// the pantograph dampers and the mean wind's aerodynamic damping (`aero`); K_t = K₀ (the
+/// tangent at the static state) unless `k_state` gives the catenary displacements to take the
+/// tangent at.
+#[allow(clippy::too_many_arguments)]
 fn system_matrices(
     c: &Catenary,
     pantographs: &[Pantograph],
@@ -669,6 +672,7 @@ fn system_matrices(
     config: &Config,
     nm: Newmark,
     k_state: Option<&[f64]>,
+    aero: Option<&AeroLoad>,
 ) -> Result<SymMatrix> {
     let dofs = fixed.len();
     let s = &c.structure;
@@ -691,6 +695,13 @@ fn system_matrices(
     for p in pantographs {
         k0.extend(p.chain_triplets(&p.stiffness_n_m));
         damp.extend(p.chain_triplets(&p.damping_n_s_m));
+    }
+    if let Some(a) = aero {
+        damp.extend(
+            a.damping_triplets()
+                .into_iter()
+                .filter(|&(i, j, _)| !fixed[i] && !fixed[j]),
+        );
     }
     let mut keff: Vec<(usize, usize, f64)> = k0;
     keff.extend(damp.iter().map(|&(i, j, v)| (i, j, nm.damping_coef() * v)));
