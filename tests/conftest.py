@@ -3,9 +3,16 @@ import os
 import matplotlib
 import numpy as np
 import pytest
+from hypothesis import settings
 
 matplotlib.use("Agg")
 os.environ.setdefault("MPLBACKEND", "Agg")
+
+# CI runs the fuzzers on a fixed sequence of examples, so that a green run stays green; a local
+# run explores new examples each time (and keeps the failures it finds in .hypothesis/).
+settings.register_profile("ci", derandomize=True)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 
 @pytest.fixture

@@ -244,7 +244,9 @@ def test_to_toml_needs_a_mapping(value):
         dynamics.to_toml(value)
 
 
-@pytest.mark.parametrize("kw, name", [({"speed_kmh": 5e-324}, "speed_kmh"), ({"frequency_hz": 5e-324}, "frequency_hz"), ({"detachment_s": 1e307}, "detachment_s")])
+@pytest.mark.parametrize("kw, name", [({"speed_kmh": 5e-324}, "speed_kmh"), ({"frequency_hz": 5e-324}, "frequency_hz"),
+                                      ({"detachment_s": 1e307}, "detachment_s"),
+                                      ({"speed_kmh": 4.044809553440212e306}, "speed_kmh")])  # Δt subnormal
 def test_voltage_margin_extremes_found_by_the_fuzzer(kw, name):
     with pytest.raises(ParameterError, match=name):
         pcspark.voltage_margin(**kw)

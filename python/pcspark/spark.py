@@ -8,6 +8,7 @@ materials and shapes results.
 from __future__ import annotations
 
 import math
+import sys
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -96,10 +97,11 @@ def detachment_time(speed_kmh: float, contact_width_m: float = 0.025) -> float:
     """Detachment time Δt = l0 / v in s (paper §2.2)."""
     v = positive("speed_kmh", speed_kmh, "km/h")
     dt = positive("contact_width_m", contact_width_m, "m") * 3.6 / v
-    if not (math.isfinite(dt) and 0 < dt <= MAX_DETACHMENT_S):
+    # The core's bound on Δt starts at the smallest normal float (a subnormal Δt loses its digits).
+    if not (math.isfinite(dt) and sys.float_info.min <= dt <= MAX_DETACHMENT_S):
         raise ParameterError(
             f"speed_kmh = {v} km/h with contact_width_m = {contact_width_m} m gives a detachment time"
-            f" of {dt} s: allowed (0, {MAX_DETACHMENT_S:g}] s"
+            f" of {dt} s: allowed [{sys.float_info.min:g}, {MAX_DETACHMENT_S:g}] s"
         )
     return dt
 
