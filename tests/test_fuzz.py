@@ -381,3 +381,22 @@ def test_plot_arguments(data):
 @functools.cache
 def _tiny_run():
     return pcspark.simulate("en50318_2018", 300.0, overrides=TINY)
+
+
+_WIND_TABLE = dict(speed_m_s=25.0, attack_angle_deg=40.0, height_m=6.0, roughness_m=0.05, coherence_decay=16.0, seed=1,
+                   point_spacing_m=5.0, field_dt_s=0.05, cutoff_hz=5.0)
+
+
+@FUZZ
+@given(st.data())
+def test_simulate_in_wind_with_a_hostile_wind_value(data):
+    """A run in wind (the one-pass stepping about the mean-wind equilibrium, or the converged
+    one; exact or linear cables) with one [wind] key hostile: finite results or a named error."""
+    key = data.draw(st.sampled_from(sorted(_WIND_TABLE)))
+    value = data.draw(st.one_of(st.sampled_from(_SCALARS), st.floats(-100.0, 100.0)))
+    if isinstance(value, complex) or value is None:
+        value = "abc"
+    simulation = dict(TINY["simulation"], stepping=data.draw(st.sampled_from(["one-pass", "converged"])),
+                      vertical_plane=data.draw(st.booleans()))
+    overrides = {**TINY, "simulation": simulation, "wind": dict(_WIND_TABLE, **{key: value})}
+    check(lambda: pcspark.simulate("en50318_2002", 300.0, overrides=overrides), None)
