@@ -5,7 +5,8 @@ and the 2002 case with ``vertical_plane = true``) it prints the simulated second
 the ratio to the target, DOFs, steps and residual checks per step, and the runs per core-hour of
 the 2018 case; the options (``stepping = "converged"``, the reference and the default before
 issue 9; ``linearised_cables = true``; the default is the geometrically exact element in one-pass
-stepping) run beside the default in the same process. One thread (RAYON_NUM_THREADS=1); ``--repeat`` runs every case
+stepping) and the default in the paper's strongest wind W6 (no target) run beside the default in
+the same process. One thread (RAYON_NUM_THREADS=1); ``--repeat`` runs every case
 several times and prints the range (the development machine is shared: the best figure is the
 quietest, the range shows the noise).
 
@@ -21,6 +22,7 @@ import time
 os.environ.setdefault("RAYON_NUM_THREADS", "1")
 
 import pcspark  # noqa: E402
+from pcspark.wind import wind_overrides  # noqa: E402
 
 LINEAR = {"simulation": {"linearised_cables": True}}
 PLANE = {"simulation": {"vertical_plane": True}}
@@ -36,6 +38,7 @@ CASES = [
     ("2018 @ 320, 3-D converged stepping", "en50318_2018", 320.0, CONVERGED, 0.8),
     ("2002 @ 300, 3-D linearised cables", "en50318_2002", 300.0, LINEAR, 1.0),
     ("2018 @ 320, 3-D linearised cables", "en50318_2018", 320.0, LINEAR, 0.8),
+    ("2002 @ 300, 3-D default in W6", "en50318_2002", 300.0, wind_overrides("W6", seed=1), None),
 ]
 
 
