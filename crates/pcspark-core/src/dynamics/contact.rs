@@ -154,7 +154,8 @@ pub struct ContactNewton {
 }
 
 impl ContactNewton {
-    /// A cache for `pantographs` heads (three columns each, plus slack).
+    /// A cache for `pantographs` heads (each: its three columns and the ones solved ahead of
+    /// it, plus slack).
     pub fn new(pantographs: usize) -> ContactNewton {
         ContactNewton {
             capacity: (2 + LANES) * pantographs + 2,

@@ -45,10 +45,6 @@ pub struct Model {
     one_pass: bool,
     /// The stability bound of the one-pass stepping with exact cables.
     lag_bound: LagBound,
-    /// The catenary displacements K_eff's tangent is taken at when not the static state (the
-    /// mean-wind equilibrium): the exact cables' one-pass remainder and stability bound are
-    /// taken about them.
-    one_pass_reference: Option<Vec<f64>>,
     k_eff: SymMatrix,
     newmark: Newmark,
     /// Initial height of every head (at q = 0), m.
@@ -142,19 +138,13 @@ impl Model {
         let monitor_nodes = monitor_nodes(config, &catenary);
         let free = FreeDofs::new(&fixed);
         let dropper_bars: Vec<usize> = catenary.droppers.iter().map(|d| d.bar).collect();
-        let one_pass_reference = k_state;
         let linear = Linearised::new(
             &catenary.structure,
             &dropper_bars,
             &reference_blocks,
-            one_pass_reference,
+            k_state,
         );
-        let lag_bound = LagBound::new(
-            &catenary.structure,
-            config.simulation.dt_s,
-            one_pass_reference,
-        );
-        let one_pass_reference = one_pass_reference.map(<[f64]>::to_vec);
+        let lag_bound = LagBound::new(&catenary.structure, config.simulation.dt_s, k_state);
         Ok(Model {
             config: config.clone(),
             catenary,
@@ -168,7 +158,6 @@ impl Model {
             linear_cables,
             one_pass,
             lag_bound,
-            one_pass_reference,
             k_eff,
             newmark,
             head_z0_m,
@@ -176,6 +165,13 @@ impl Model {
             aero,
             monitor_nodes,
         })
+    }
+
+    /// The catenary displacements K_eff's tangent is taken at when not the static state: the
+    /// mean-wind equilibrium u_start of exact cables in wind, about which their one-pass
+    /// remainder and stability bound are taken.
+    fn one_pass_reference(&self) -> Option<&[f64]> {
+        (self.aero.is_some() && !self.linear_cables).then_some(&self.u_start[..])
     }
 
     /// Total number of degrees of freedom (fixed ones included).
@@ -954,7 +950,7 @@ impl<'m> Run<'m> {
             );
             self.output.iterated_bar_steps += 1;
         }
-        let reference = m.one_pass_reference.as_deref();
+        let reference = m.one_pass_reference();
         self.remainder
             .iterate_bars(s, &self.beyond, &self.state.u, reference);
         let (ca, cv) = (nm.mass_coef(), nm.damping_coef());
