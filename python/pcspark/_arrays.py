@@ -36,6 +36,16 @@ def series(name: str, values) -> np.ndarray:
     return arr
 
 
+def finite_series(name: str, values, unit: str = "-") -> np.ndarray:
+    """:func:`series` whose every value is finite; ``ParameterError`` names the first that is not."""
+    arr = series(name, values)
+    bad = np.flatnonzero(~np.isfinite(arr))
+    if bad.size:
+        k = int(bad[0])
+        raise ParameterError(f"{name}[{k}] = {arr[k]} {unit} is not finite: allowed finite values in {unit}")
+    return arr
+
+
 def broadcast(**named) -> tuple[tuple[int, ...], dict[str, np.ndarray]]:
     """Broadcast every argument against the others; return the shape and flat float64 arrays."""
     arrays = {name: _float64(name, values) for name, values in named.items()}

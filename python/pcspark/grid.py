@@ -16,7 +16,7 @@ import numpy as np
 import polars as pl
 
 from . import _core
-from ._arrays import series
+from ._arrays import finite_series
 from .errors import ConfigError, ParameterError
 
 _CURRENT_KINDS = ("rms", "abs", "instantaneous")
@@ -78,10 +78,7 @@ class GridRun:
           for a time base at least as fine as the recorded samples (1 kHz by default);
         - ``"instantaneous"``: the signed waveform.
         """
-        t = series("time_s", time_s)
-        if not np.isfinite(t).all():
-            k = int(np.flatnonzero(~np.isfinite(t))[0])
-            raise ParameterError(f"time_s[{k}] = {t[k]} is not finite: NaN or infinite samples are not allowed")
+        t = finite_series("time_s", time_s, "s")
         if kind not in _CURRENT_KINDS:
             raise ParameterError(f"kind = {kind!r} is not one of {', '.join(_CURRENT_KINDS)}")
         grid_t = self.series["time_s"].to_numpy()

@@ -12,17 +12,8 @@ from collections.abc import Mapping  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ._arrays import integer, positive, real, series, text  # noqa: E402
+from ._arrays import finite_series, integer, positive, real, text  # noqa: E402
 from .errors import ParameterError, ShapeError  # noqa: E402
-
-
-def _finite_series(name: str, values, unit: str) -> np.ndarray:
-    """A 1-D float64 array of finite values, else an error naming ``name``."""
-    x = series(name, values)
-    bad = ~np.isfinite(x)
-    if bad.any():
-        raise ParameterError(f"{name}[{int(np.argmax(bad))}] = {x[bad][0]} {unit} is out of range: allowed finite values in {unit}")
-    return x
 
 
 def _instance(name: str, value, kind: type):
@@ -59,7 +50,7 @@ def spark_run_figure(result, time_s=None, repetition=None):
     from .spark import SparkRateResult
 
     trace = _instance("result", result, SparkRateResult).trace(repetition)
-    t = np.arange(result.steps) if time_s is None else _finite_series("time_s", time_s, "s")
+    t = np.arange(result.steps) if time_s is None else finite_series("time_s", time_s, "s")
     if t.size != result.steps:
         raise ShapeError(f"time_s has {t.size} values: the run has {result.steps} steps")
     spark = trace["spark"].to_numpy()
@@ -228,7 +219,7 @@ def eta_vs_parameter_figure(table, parameter: str, *, group: str | None = None, 
     if paper is not None:
         if not isinstance(paper, Mapping):
             raise ShapeError(f"paper must be a mapping {{value: η}}, got {type(paper).__name__}")
-        _finite_series("paper values", list(paper.values()), "-")
+        finite_series("paper values", list(paper.values()), "-")
     fig, ax = plt.subplots(figsize=(6.5, 4))
     groups = [(None, table)] if group is None else [(g, table.filter(table[group] == g)) for g in table[group].unique(maintain_order=True)]
     for g, t in groups:
@@ -255,11 +246,11 @@ def eta_vs_parameter_figure(table, parameter: str, *, group: str | None = None, 
 
 def location_map_figure(location_eta, span_m: float, droppers_m, *, label: str = ""):
     """η per position in the span (bins sum to η) with the droppers and supports marked."""
-    loc = _finite_series("location_eta", location_eta, "-")
+    loc = finite_series("location_eta", location_eta, "-")
     if loc.size == 0:
         raise ShapeError("location_eta is empty: it needs at least one bin")
     span_m = positive("span_m", span_m, "m")
-    droppers_m = _finite_series("droppers_m", droppers_m, "m")
+    droppers_m = finite_series("droppers_m", droppers_m, "m")
     label = text("label", label)
     width = span_m / loc.size
     fig, ax = plt.subplots(figsize=(7, 3.5))
