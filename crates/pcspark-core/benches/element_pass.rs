@@ -7,7 +7,7 @@
 #![allow(clippy::print_stdout)]
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use pcspark_core::dynamics::structure::Structure;
+use pcspark_core::dynamics::structure::{BarsBeyond, Structure};
 use pcspark_core::dynamics::{Config, Model};
 use std::hint::black_box;
 use std::time::Instant;
@@ -155,7 +155,7 @@ fn element_pass(c: &mut Criterion) {
         let (u, v) = state(s.dofs());
         let (mut out_baseline, mut out_pass) = (vec![0.0; s.dofs()], vec![0.0; s.dofs()]);
         let r_baseline = baseline_pass(s, &baseline_refs, &u, &v, beta, &mut out_baseline);
-        let r_pass = s.add_dynamic_force(&refs, &u, &v, beta, &mut out_pass);
+        let r_pass = s.add_dynamic_force(&refs, &u, &v, beta, &mut out_pass, &mut none());
         let diff: Vec<f64> = out_baseline
             .iter()
             .zip(&out_pass)
@@ -182,10 +182,10 @@ fn element_pass(c: &mut Criterion) {
                     black_box(baseline_pass(s, &baseline_refs, &u, &v, beta, o0));
                 },
                 &mut || {
-                    black_box(s.add_dynamic_force(&refs, &u, &v, beta, o1));
+                    black_box(s.add_dynamic_force(&refs, &u, &v, beta, o1, &mut none()));
                 },
                 &mut || {
-                    black_box(rest.add_dynamic_force(&[], &u, &v, beta, o2));
+                    black_box(rest.add_dynamic_force(&[], &u, &v, beta, o2, &mut none()));
                 },
             ],
             40,
@@ -199,7 +199,9 @@ fn element_pass(c: &mut Criterion) {
             best[2] * 1e6
         );
         g.bench_function(format!("{name}: element pass"), |bench| {
-            bench.iter(|| black_box(s.add_dynamic_force(&refs, &u, &v, beta, &mut out[1])))
+            bench.iter(|| {
+                black_box(s.add_dynamic_force(&refs, &u, &v, beta, &mut out[1], &mut none()))
+            })
         });
     }
     g.finish();
@@ -207,3 +209,8 @@ fn element_pass(c: &mut Criterion) {
 
 criterion_group!(benches, element_pass);
 criterion_main!(benches);
+
+/// No bar listed beyond a stability bound.
+fn none() -> BarsBeyond {
+    BarsBeyond::new(f64::INFINITY)
+}

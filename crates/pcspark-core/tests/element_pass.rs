@@ -9,7 +9,7 @@
 
 use pcspark_core::dynamics::Config;
 use pcspark_core::dynamics::catenary::Catenary;
-use pcspark_core::dynamics::structure::Structure;
+use pcspark_core::dynamics::structure::{BarsBeyond, Structure};
 use pcspark_core::random::Stream;
 
 /// The 2018 reference catenary, 3 spans.
@@ -89,8 +89,22 @@ fn check_with_stability_at(s: &Structure, cases: u64, u_r: &[f64]) {
         let u = random(2 * case, n, 0.02);
         let v = random(2 * case + 1, n, 0.5);
         let start = random(1000 + case, n, 50.0);
+        let per_bar = rotations(s, &u, u_r, &c);
+        let rotation_reference = per_bar.iter().copied().fold(0.0, f64::max);
+        // The bars beyond a limit, as the one-pass step iterates them (none at the limit's
+        // edge: the random c keep every bar away from it), listed by the pass and by the scan.
+        let limit = 0.5 * rotation_reference;
+        let expected: Vec<u32> = (0..per_bar.len() as u32)
+            .filter(|&i| per_bar[i as usize] >= limit)
+            .collect();
+        assert!(!expected.is_empty());
         let mut pass = start.clone();
-        let (slack, rotation) = s.add_dynamic_force(&refs, &u, &v, beta_s, &mut pass);
+        let mut listed = BarsBeyond::new(limit);
+        let (slack, rotation) = s.add_dynamic_force(&refs, &u, &v, beta_s, &mut pass, &mut listed);
+        assert_eq!(
+            listed.bars, expected,
+            "case {case}: bars beyond {limit} in the pass"
+        );
         let mut reference = start.clone();
         let slack_reference = s.add_internal_force(&u, &mut reference);
         s.add_tangent_product(&blocks, |i| v[i], beta_s, &mut reference);
@@ -101,22 +115,13 @@ fn check_with_stability_at(s: &Structure, cases: u64, u_r: &[f64]) {
             "case {case}: relative difference {error:.2e}"
         );
         assert_eq!(slack, slack_reference, "case {case}: slack bars");
-        let per_bar = rotations(s, &u, u_r, &c);
-        let rotation_reference = per_bar.iter().copied().fold(0.0, f64::max);
         assert!(
             (rotation - rotation_reference).abs() < 1e-9 * rotation_reference.max(1e-3),
             "case {case}: rotation measure {rotation} vs {rotation_reference}"
         );
-        // The bars beyond a limit, as the one-pass step iterates them (none at the limit's
-        // edge: the random c keep every bar away from it).
-        let limit = 0.5 * rotation_reference;
-        let mut beyond = Vec::new();
-        s.bars_beyond(&refs, &u, limit, &mut beyond);
-        let expected: Vec<u32> = (0..per_bar.len() as u32)
-            .filter(|&i| per_bar[i as usize] >= limit)
-            .collect();
-        assert!(!expected.is_empty());
-        assert_eq!(beyond, expected, "case {case}: bars beyond {limit}");
+        let mut beyond = BarsBeyond::new(limit);
+        s.bars_beyond(&refs, &u, &mut beyond);
+        assert_eq!(beyond.bars, expected, "case {case}: bars beyond {limit}");
         slack_seen += slack;
     }
     assert!(slack_seen > 0, "the states slacken some droppers");

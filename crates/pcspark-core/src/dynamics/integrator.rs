@@ -33,20 +33,65 @@ impl Newmark {
         self.gamma / (self.beta * self.dt_s)
     }
 
-    /// Acceleration and velocity at the end of the step for the end displacement `u` (the
-    /// coefficients are loop-invariant: a loop over the degrees of freedom multiplies only).
+    /// Acceleration and velocity at the end of the step for the end displacement `u`.
     #[inline]
     pub fn kinematics(&self, u: f64, un: f64, vn: f64, an: f64) -> (f64, f64) {
-        let (b, g, h) = (self.beta, self.gamma, self.dt_s);
-        let a = (u - un) * self.mass_coef() - vn * (1.0 / (b * h)) - (0.5 / b - 1.0) * an;
-        let v = vn + h * ((1.0 - g) * an + g * a);
-        (a, v)
+        self.coefficients().kinematics(u, un, vn, an)
     }
 
     /// Predicted end displacement assuming constant acceleration.
     #[inline]
     pub fn predict(&self, un: f64, vn: f64, an: f64) -> f64 {
-        un + self.dt_s * vn + 0.5 * self.dt_s * self.dt_s * an
+        self.coefficients().predict(un, vn, an)
+    }
+
+    /// The step's coefficients, computed once for a loop over the degrees of freedom.
+    pub fn coefficients(&self) -> Coefficients {
+        let (b, g, h) = (self.beta, self.gamma, self.dt_s);
+        Coefficients {
+            mass: self.mass_coef(),
+            velocity: 1.0 / (b * h),
+            acceleration: 0.5 / b - 1.0,
+            dt_s: h,
+            half_dt2: 0.5 * h * h,
+            gamma: g,
+            one_minus_gamma: 1.0 - g,
+        }
+    }
+}
+
+/// The Newmark relations' coefficients for one time step ([`Newmark::coefficients`]): a loop
+/// over the degrees of freedom multiplies and adds only.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coefficients {
+    /// 1/(β·Δt²), 1/s².
+    mass: f64,
+    /// 1/(β·Δt), 1/s.
+    velocity: f64,
+    /// 1/(2β) − 1.
+    acceleration: f64,
+    /// Δt, s.
+    dt_s: f64,
+    /// Δt²/2, s².
+    half_dt2: f64,
+    gamma: f64,
+    one_minus_gamma: f64,
+}
+
+impl Coefficients {
+    /// Acceleration a = (u − uₙ)/(β·Δt²) − vₙ/(β·Δt) − (1/(2β) − 1)·aₙ and velocity
+    /// v = vₙ + Δt·((1 − γ)·aₙ + γ·a) at the end of the step for the end displacement `u`.
+    #[inline(always)]
+    pub fn kinematics(&self, u: f64, un: f64, vn: f64, an: f64) -> (f64, f64) {
+        let a = (u - un) * self.mass - vn * self.velocity - self.acceleration * an;
+        let v = vn + self.dt_s * (self.one_minus_gamma * an + self.gamma * a);
+        (a, v)
+    }
+
+    /// Predicted end displacement uₙ + Δt·vₙ + Δt²/2·aₙ (constant acceleration).
+    #[inline(always)]
+    pub fn predict(&self, un: f64, vn: f64, an: f64) -> f64 {
+        un + self.dt_s * vn + self.half_dt2 * an
     }
 }
 

@@ -23,7 +23,7 @@
 use super::contact::SlackDropper;
 use super::element::BarState;
 use super::integrator::State;
-use super::structure::Structure;
+use super::structure::{BarsBeyond, Structure};
 
 /// One bar's linearisation at the reference state u_r (the static state u_r = 0, or the
 /// mean-wind equilibrium of the exact cables' one-pass stepping in wind): a dropper's, or a
@@ -363,6 +363,8 @@ pub struct Remainder {
     pub terms: Vec<SlackDropper>,
     /// gᵀΔ of every term in the last update.
     applied: Vec<f64>,
+    /// The cable bars beyond the one-pass stability bound that the last element pass found.
+    pub beyond: BarsBeyond,
     /// Cable bars beyond the one-pass stability bound in this step, iterated like the droppers
     /// (their exact force's change over an update enters the remainder), with N(u) of each.
     iterated: Vec<(BarBasis, [f64; 3])>,
@@ -371,14 +373,16 @@ pub struct Remainder {
 }
 
 impl Remainder {
-    /// Scratch for the droppers of `lin`.
-    pub fn new(lin: &Linearised) -> Remainder {
+    /// Scratch for the droppers of `lin` and the cable bars beyond the stability bound
+    /// `limit` (dimensionless, [`BarsBeyond`]).
+    pub fn new(lin: &Linearised, limit: f64) -> Remainder {
         let n = lin.dropper_count();
         Remainder {
             nonlinear: vec![[0.0; 3]; n],
             slack: vec![false; n],
             terms: Vec::new(),
             applied: Vec::new(),
+            beyond: BarsBeyond::new(limit),
             iterated: Vec::new(),
             scratch: match &lin.force {
                 LinearForce::Free(k) => k.scratch(),
@@ -416,17 +420,12 @@ impl Remainder {
         }
     }
 
-    /// Iterate the cable bars `bars` of `s` within this step (none: the plain one-pass step),
-    /// linearised about `reference_u` (K_eff's state; `None`: u = 0), their N recorded at `u`.
-    pub fn iterate_bars(
-        &mut self,
-        s: &Structure,
-        bars: &[u32],
-        u: &[f64],
-        reference_u: Option<&[f64]>,
-    ) {
+    /// Iterate the cable bars of [`Self::beyond`] within this step (none: the plain one-pass
+    /// step), linearised about `reference_u` (K_eff's state; `None`: u = 0), their N recorded
+    /// at `u`.
+    pub fn iterate_bars(&mut self, s: &Structure, u: &[f64], reference_u: Option<&[f64]>) {
         self.iterated.clear();
-        self.iterated.extend(bars.iter().map(|&bar| {
+        self.iterated.extend(self.beyond.bars.iter().map(|&bar| {
             let basis = BarBasis::at(s, bar as usize, reference_u);
             (basis, basis.nonlinear(s, u).0)
         }));

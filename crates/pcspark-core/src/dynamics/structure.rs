@@ -74,6 +74,26 @@ impl ReferenceBar {
     }
 }
 
+/// The bars whose stability measure c·sin φ ([`Structure::add_dynamic_force`]) is at least
+/// `limit`, ascending.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BarsBeyond {
+    /// The bound, dimensionless (`f64::INFINITY`: none listed).
+    pub limit: f64,
+    /// Indices of the bars.
+    pub bars: Vec<u32>,
+}
+
+impl BarsBeyond {
+    /// An empty list for the bound `limit`.
+    pub fn new(limit: f64) -> BarsBeyond {
+        BarsBeyond {
+            limit,
+            bars: Vec::new(),
+        }
+    }
+}
+
 /// A grounded linear spring on one degree of freedom.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Spring {
@@ -221,9 +241,10 @@ impl Structure {
     /// [`Self::reference_bars`]; chords, bends and springs are linear, so theirs is their force
     /// at X + u + β·v). Returns the number of slack tension-only bars and max over the bars of
     /// c·sin φ, φ the bar's rotation from its reference direction (the one-pass stepping's
-    /// stability measure). The wires' chains of consecutive elements are a streaming loop (see
-    /// [`Self::add_chain_force`]), the other bars (droppers) one by one, both with the one
-    /// kernel `ReferenceBar::force`.
+    /// stability measure); the bars whose measure is at least `beyond.limit` are listed in
+    /// `beyond` (as [`Self::bars_beyond`] lists them). The wires' chains of consecutive
+    /// elements are a streaming loop (see [`Self::add_chain_force`]), the other bars (droppers)
+    /// one by one, both with the one kernel `ReferenceBar::force`.
     pub fn add_dynamic_force(
         &self,
         refs: &[ReferenceBar],
@@ -231,6 +252,7 @@ impl Structure {
         v: &[f64],
         beta_s: f64,
         out: &mut [f64],
+        beyond: &mut BarsBeyond,
     ) -> (usize, f64) {
         assert_eq!(
             refs.len(),
@@ -238,13 +260,20 @@ impl Structure {
             "reference bars of this structure"
         );
         let (mut slack, mut rotation2) = (0, 0.0f64);
+        beyond.bars.clear();
+        let limit2 = beyond.limit * beyond.limit;
         let mut i = 0;
         while i < refs.len() {
             let len = refs[i].chain_len;
             let first = self.bars[i].nodes[0];
             if len > 0 {
                 let r = &refs[i..i + len];
-                rotation2 = rotation2.max(Self::add_chain_force(r, first, u, v, beta_s, out));
+                let chain = Self::add_chain_force(r, first, u, v, beta_s, out, |k, r2| {
+                    if r2 >= limit2 {
+                        beyond.bars.push((i + k) as u32);
+                    }
+                });
+                rotation2 = rotation2.max(chain);
                 i += len;
                 continue;
             }
@@ -255,6 +284,9 @@ impl Structure {
             let (f, r2, s) = refs[i].force(du, dv, beta_s, bar.tension_only);
             slack += usize::from(s);
             rotation2 = rotation2.max(r2);
+            if r2 >= limit2 {
+                beyond.bars.push(i as u32);
+            }
             for k in 0..3 {
                 out[3 * a + k] -= f[k];
                 out[3 * b + k] += f[k];
@@ -274,8 +306,10 @@ impl Structure {
     }
 
     /// The bars whose stability measure c·sin φ of [`Self::add_dynamic_force`] is at least
-    /// `limit` at displacements `u`, ascending, into `out`.
-    pub fn bars_beyond(&self, refs: &[ReferenceBar], u: &[f64], limit: f64, out: &mut Vec<u32>) {
+    /// `out.limit` at displacements `u`, ascending, into `out`.
+    pub fn bars_beyond(&self, refs: &[ReferenceBar], u: &[f64], out: &mut BarsBeyond) {
+        let limit = out.limit;
+        let out = &mut out.bars;
         out.clear();
         for (i, (r, bar)) in refs.iter().zip(&self.bars).enumerate() {
             if r.c2() < limit * limit {
@@ -291,7 +325,8 @@ impl Structure {
     }
 
     /// The forces of a chain of bars `refs` whose bar k joins nodes `first` + k and `first` +
-    /// k + 1, added into `out`; returns max c²·sin²φ. Contiguous slices of u, v and out, node k
+    /// k + 1, added into `out`; returns max c²·sin²φ and gives `each(k, c²·sin²φ)` for every
+    /// bar. Contiguous slices of u, v and out, node k
     /// receives (force of bar k − 1) − (force of bar k) in one update (the difference of two
     /// near-equal tensions first, then the sum), the previous bar's force and node values
     /// carried in registers.
@@ -302,6 +337,7 @@ impl Structure {
         v: &[f64],
         beta_s: f64,
         out: &mut [f64],
+        mut each: impl FnMut(usize, f64),
     ) -> f64 {
         let nodes = 3 * first..3 * (first + refs.len() + 1);
         let (u, v) = (&u[nodes.clone()], &v[nodes.clone()]);
@@ -310,12 +346,14 @@ impl Structure {
         let (mut ua, mut va) = (triple(u), triple(v));
         let (mut carry, mut rotation2) = ([0.0; 3], 0.0f64);
         let next = u[3..].chunks_exact(3).zip(v[3..].chunks_exact(3));
-        for ((r, (ub, vb)), o) in refs.iter().zip(next).zip(out.chunks_exact_mut(3)) {
+        let bars = refs.iter().zip(next).zip(out.chunks_exact_mut(3));
+        for (bar, ((r, (ub, vb)), o)) in bars.enumerate() {
             let (ub, vb) = (triple(ub), triple(vb));
             let du = std::array::from_fn(|k| ub[k] - ua[k]);
             let dv = std::array::from_fn(|k| vb[k] - va[k]);
             let (f, r2, _) = r.force(du, dv, beta_s, false);
             rotation2 = rotation2.max(r2);
+            each(bar, r2);
             for k in 0..3 {
                 o[k] += carry[k] - f[k];
             }

@@ -2,6 +2,7 @@
 //! the pantographs, the constant system matrices (K_eff) and what the stepping needs of them.
 
 use super::free_dofs::FreeDofs;
+use super::residual::free_mask;
 use super::setup::{
     check_speed, check_time_step, monitor_nodes, pressed_start, run_duration_s, system_matrices,
 };
@@ -30,6 +31,8 @@ pub struct Model {
     pub(super) mass_kg: Vec<f64>,
     pub(super) load_n: Vec<f64>,
     pub(super) fixed: Vec<bool>,
+    /// `fixed` as the residual's row mask ([`super::residual::free_mask`]).
+    pub(super) free_mask: Vec<u64>,
     /// The free degrees of freedom, ascending (fixed ones stay at rest: the stepping skips them).
     pub(super) free: FreeDofs,
     /// The droppers' linearisation (the remainder of the one-pass stepping) and the linearised
@@ -170,6 +173,7 @@ impl Model {
             speed_m_s,
             mass_kg,
             load_n,
+            free_mask: free_mask(&fixed),
             fixed,
             free,
             linear,

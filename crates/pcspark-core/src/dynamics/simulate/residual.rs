@@ -179,7 +179,8 @@ impl Model {
             }
             let bars = &self.lag_bound.bars;
             inertia.set(st, alpha, r_cat);
-            let (slack, rotation) = s.add_dynamic_force(bars, &st.u, &st.v, beta, r_cat);
+            let beyond = &mut remainder.beyond;
+            let (slack, rotation) = s.add_dynamic_force(bars, &st.u, &st.v, beta, r_cat, beyond);
             Pass {
                 slack,
                 rotation,
@@ -195,7 +196,7 @@ impl Model {
             aero.add_forces(Some(&st.v[..n_cat]), t_s, true, -1.0, &mut r[..n_cat]);
         }
         Pass {
-            worst_n: zero_fixed_rows(r, &self.fixed),
+            worst_n: zero_fixed_rows(r, &self.free_mask),
             ..pass
         }
     }
@@ -212,33 +213,42 @@ pub(super) struct Pass {
     pub(super) worst_n: f64,
 }
 
-/// Zero the `fixed` rows of `r` and return the largest |r| of the others, N, or NaN if one is
-/// NaN (for [`super::Run::converged`]). One pass as eight independent maxima and eight sums of x·0
-/// (zero, or NaN where x is not finite): branch-free, so it vectorises. Only a non-finite sum
-/// takes the second, exact pass for the NaN.
-fn zero_fixed_rows(r: &mut [f64], fixed: &[bool]) -> f64 {
+/// Zero the fixed rows of `r` and return the largest |r| of the others, N, or NaN if one is
+/// NaN (for [`super::Run::converged`]). `keep` is the [`free_mask`] of the rows: each row's bits
+/// are ANDed with it (+0 at a fixed row, the row itself at a free one). One pass as eight
+/// independent maxima and eight sums of x·0 (zero, or NaN where x is not finite): branch-free,
+/// so it vectorises. Only a non-finite sum takes the second, exact pass for the NaN.
+fn zero_fixed_rows(r: &mut [f64], keep: &[u64]) -> f64 {
     let larger = |w: f64, x: f64| if x > w || x.is_nan() { x } else { w };
-    let keep = |x: f64, f: bool| if f { 0.0 } else { x };
+    let masked = |x: f64, k: u64| f64::from_bits(x.to_bits() & k);
     let (mut lanes, mut poison) = ([0.0f64; 8], [0.0f64; 8]);
-    let (mut rows, mut flags) = (r.chunks_exact_mut(8), fixed.chunks_exact(8));
-    for (c, f) in (&mut rows).zip(&mut flags) {
-        for k in 0..8 {
-            let x = keep(c[k], f[k]);
-            c[k] = x;
+    let (mut rows, mut masks) = (r.chunks_exact_mut(8), keep.chunks_exact(8));
+    for (c, k) in (&mut rows).zip(&mut masks) {
+        for l in 0..8 {
+            let x = masked(c[l], k[l]);
+            c[l] = x;
             let ax = x.abs();
-            lanes[k] = if ax > lanes[k] { ax } else { lanes[k] };
-            poison[k] += x * 0.0;
+            lanes[l] = if ax > lanes[l] { ax } else { lanes[l] };
+            poison[l] += x * 0.0;
         }
     }
-    let rest = rows.into_remainder().iter_mut().zip(flags.remainder());
-    let rest = rest.fold(0.0, |w, (x, &f)| {
-        *x = keep(*x, f);
+    let rest = rows.into_remainder().iter_mut().zip(masks.remainder());
+    let rest = rest.fold(0.0, |w, (x, &k)| {
+        *x = masked(*x, k);
         larger(w, x.abs())
     });
     if poison.iter().sum::<f64>().is_finite() {
         return lanes.into_iter().fold(rest, larger);
     }
     r.iter().fold(rest, |w, x| larger(w, x.abs()))
+}
+
+/// Per row, the bit mask of [`zero_fixed_rows`]: all ones at a free row, zero at a `fixed` one.
+pub(super) fn free_mask(fixed: &[bool]) -> Vec<u64> {
+    fixed
+        .iter()
+        .map(|&f| if f { 0 } else { u64::MAX })
+        .collect()
 }
 
 #[cfg(test)]
@@ -263,7 +273,7 @@ mod tests {
             let want_r: Vec<f64> = r.iter().zip(&fixed).map(|(&x, &f)| if f { 0.0 } else { x }).collect();
             let free = want_r.iter().zip(&fixed).filter(|p| !*p.1).map(|p| p.0.abs());
             let want = if free.clone().any(f64::is_nan) { f64::NAN } else { free.fold(0.0, f64::max) };
-            let got = zero_fixed_rows(&mut r, &fixed);
+            let got = zero_fixed_rows(&mut r, &free_mask(&fixed));
             proptest::prop_assert!(got == want || (got.is_nan() && want.is_nan()), "{got} vs {want}");
             for (g, w) in r.iter().zip(&want_r) {
                 proptest::prop_assert!(g.to_bits() == w.to_bits() || (g.is_nan() && w.is_nan()));

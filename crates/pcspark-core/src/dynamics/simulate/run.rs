@@ -23,8 +23,6 @@ pub struct Run<'m, F: Borrow<Factor> = Factor> {
     pub(super) residual: Vec<f64>,
     pub(super) forces: Vec<f64>,
     pub(super) active: Vec<ActiveContact>,
-    /// Scratch: the cable bars beyond the one-pass stability bound.
-    pub(super) beyond: Vec<u32>,
     /// Droppers' nonlinear forces of the linearised model (empty for exact cables).
     pub(super) remainder: Remainder,
     /// max ρ of the one-pass stability bound at the last element pass.
@@ -72,7 +70,7 @@ impl<'m, F: Borrow<Factor>> Run<'m, F> {
         let mut residual = vec![0.0; n];
         let mut forces = vec![0.0; model.contact_slots()];
         let mut active = Vec::new();
-        let mut remainder = Remainder::new(&model.linear);
+        let mut remainder = Remainder::new(&model.linear, model.lag_bound.limit);
         let pass = model.residual(
             &state,
             0.0,
@@ -96,7 +94,6 @@ impl<'m, F: Borrow<Factor>> Run<'m, F> {
             residual,
             forces,
             active,
-            beyond: Vec::new(),
             remainder,
             rotation: pass.rotation,
             output,

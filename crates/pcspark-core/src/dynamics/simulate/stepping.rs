@@ -12,7 +12,7 @@ impl<F: Borrow<Factor>> Run<'_, F> {
     /// every update.
     pub(super) async fn step_full(&mut self) -> Result<()> {
         let m = self.model;
-        let nm = m.newmark;
+        let nm = m.newmark.coefficients();
         let t = self.begin_step();
         // The converged stepping's Newton matrix: K_eff and the active contacts (the droppers'
         // Woodbury terms belong to the one-pass remainder).
@@ -49,8 +49,8 @@ impl<F: Borrow<Factor>> Run<'_, F> {
     pub(super) async fn step_one_pass(&mut self) -> Result<()> {
         let m = self.model;
         let lin = &m.linear;
-        let nm = m.newmark;
-        self.state.time_s += nm.dt_s;
+        let nm = m.newmark.coefficients();
+        self.state.time_s += m.newmark.dt_s;
         let t = self.state.time_s;
         let (u, v, a) = self.state.slices_mut();
         m.free.for_each(|i| {
@@ -62,22 +62,16 @@ impl<F: Borrow<Factor>> Run<'_, F> {
         let mut slack = pass.slack;
         let mut worst = pass.worst_n;
         let s = &m.catenary.structure;
-        // Cable bars beyond the stability bound are not lagged: their change over the updates
-        // is iterated, as the droppers' is.
-        self.beyond.clear();
+        // Cable bars beyond the stability bound (listed by the element pass) are not lagged:
+        // their change over the updates is iterated, as the droppers' is.
         if !m.linear_cables && pass.rotation >= m.lag_bound.limit {
-            s.bars_beyond(
-                &m.lag_bound.bars,
-                &self.state.u,
-                m.lag_bound.limit,
-                &mut self.beyond,
-            );
             self.output.iterated_bar_steps += 1;
+        } else {
+            self.remainder.beyond.bars.clear();
         }
         let reference = m.one_pass_reference();
-        self.remainder
-            .iterate_bars(s, &self.beyond, &self.state.u, reference);
-        let (ca, cv) = (nm.mass_coef(), nm.damping_coef());
+        self.remainder.iterate_bars(s, &self.state.u, reference);
+        let (ca, cv) = (m.newmark.mass_coef(), m.newmark.damping_coef());
         for iteration in 1..=m.config.simulation.max_iterations {
             if self.converged(t, worst)? {
                 self.accept(slack, iteration);
@@ -119,13 +113,9 @@ impl<F: Borrow<Factor>> Run<'_, F> {
             return true;
         }
         let s = &m.catenary.structure;
-        s.bars_beyond(
-            &m.lag_bound.bars,
-            &self.state.u,
-            m.lag_bound.limit,
-            &mut self.beyond,
-        );
-        self.beyond.len() <= m.lag_bound.max_iterated
+        let beyond = &mut self.remainder.beyond;
+        s.bars_beyond(&m.lag_bound.bars, &self.state.u, beyond);
+        beyond.bars.len() <= m.lag_bound.max_iterated
     }
 }
 
