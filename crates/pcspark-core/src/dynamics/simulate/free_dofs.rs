@@ -59,3 +59,12 @@ impl FreeDofs {
         }
     }
 }
+
+/// Per row, the bit mask that the residual's zeroing of the fixed rows ANDs each row's bits with:
+/// all ones at a free row, zero at a `fixed` one.
+pub(super) fn free_mask(fixed: &[bool]) -> Vec<u64> {
+    fixed
+        .iter()
+        .map(|&f| if f { 0 } else { u64::MAX })
+        .collect()
+}

@@ -1,8 +1,7 @@
 //! The immutable [`Model`] of one run: the validated input, the catenary in static equilibrium,
 //! the pantographs, the constant system matrices (K_eff) and what the stepping needs of them.
 
-use super::free_dofs::FreeDofs;
-use super::residual::free_mask;
+use super::free_dofs::{FreeDofs, free_mask};
 use super::setup::{
     check_speed, check_time_step, monitor_nodes, pressed_start, run_duration_s, system_matrices,
 };
@@ -31,7 +30,7 @@ pub struct Model {
     pub(super) mass_kg: Vec<f64>,
     pub(super) load_n: Vec<f64>,
     pub(super) fixed: Vec<bool>,
-    /// `fixed` as the residual's row mask ([`super::residual::free_mask`]).
+    /// `fixed` as the residual's row mask ([`free_mask`]).
     pub(super) free_mask: Vec<u64>,
     /// The free degrees of freedom, ascending (fixed ones stay at rest: the stepping skips them).
     pub(super) free: FreeDofs,

@@ -214,7 +214,8 @@ pub(super) struct Pass {
 }
 
 /// Zero the fixed rows of `r` and return the largest |r| of the others, N, or NaN if one is
-/// NaN (for [`super::Run::converged`]). `keep` is the [`free_mask`] of the rows: each row's bits
+/// NaN (for [`super::Run::converged`]). `keep` is the
+/// [`free_mask`](super::free_dofs::free_mask) of the rows: each row's bits
 /// are ANDed with it (+0 at a fixed row, the row itself at a free one). One pass as eight
 /// independent maxima and eight sums of x·0 (zero, or NaN where x is not finite): branch-free,
 /// so it vectorises. Only a non-finite sum takes the second, exact pass for the NaN.
@@ -243,16 +244,9 @@ fn zero_fixed_rows(r: &mut [f64], keep: &[u64]) -> f64 {
     r.iter().fold(rest, |w, x| larger(w, x.abs()))
 }
 
-/// Per row, the bit mask of [`zero_fixed_rows`]: all ones at a free row, zero at a `fixed` one.
-pub(super) fn free_mask(fixed: &[bool]) -> Vec<u64> {
-    fixed
-        .iter()
-        .map(|&f| if f { 0 } else { u64::MAX })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
+    use super::super::free_dofs::free_mask;
     use super::*;
 
     proptest::proptest! {
