@@ -101,30 +101,14 @@ fn travelling_window_follows_the_whole_line() {
         s.samples,
         reference.samples
     );
-    assert!(
-        rel(s.mean_n, reference.mean_n) < 1e-3,
-        "F_m {} against {}",
-        s.mean_n,
-        reference.mean_n
-    );
-    assert!(
-        rel(s.std_n, reference.std_n) < 1e-2,
-        "sigma {} against {}",
-        s.std_n,
-        reference.std_n
-    );
-    assert!(
-        rel(s.max_n, reference.max_n) < 2e-2,
-        "max {} against {}",
-        s.max_n,
-        reference.max_n
-    );
-    assert!(
-        rel(s.min_n, reference.min_n) < 2e-2,
-        "min {} against {}",
-        s.min_n,
-        reference.min_n
-    );
+    for (name, got, want, tolerance) in [
+        ("F_m", s.mean_n, reference.mean_n, 1e-3),
+        ("sigma", s.std_n, reference.std_n, 1e-2),
+        ("max", s.max_n, reference.max_n, 2e-2),
+        ("min", s.min_n, reference.min_n, 2e-2),
+    ] {
+        assert!(rel(got, want) < tolerance, "{name} {got} against {want}");
+    }
     // Every dropper once, with a force range of the window that recorded its span.
     let x: Vec<f64> = out.droppers.iter().map(|d| d.x_m).collect();
     assert_eq!(x.len(), whole.dropper_force_range_n.len());

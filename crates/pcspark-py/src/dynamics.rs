@@ -58,59 +58,29 @@ fn droppers<'py>(
     range: Option<&[[f64; 2]]>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item(
-        "section",
-        ds.iter()
-            .map(|x| x.section as i64)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-    )?;
-    d.set_item(
-        "span",
-        ds.iter()
-            .map(|x| x.span as i64)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-    )?;
-    d.set_item(
-        "x_m",
-        ds.iter()
-            .map(|x| x.x_m)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-    )?;
-    d.set_item(
-        "length_m",
-        ds.iter()
-            .map(|x| x.length_m)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-    )?;
+    d.set_item("section", column(py, ds, |x| x.section as i64))?;
+    d.set_item("span", column(py, ds, |x| x.span as i64))?;
+    d.set_item("x_m", column(py, ds, |x| x.x_m))?;
+    d.set_item("length_m", column(py, ds, |x| x.length_m))?;
     d.set_item(
         "unstrained_length_m",
-        ds.iter()
-            .map(|x| x.unstrained_length_m)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
+        column(py, ds, |x| x.unstrained_length_m),
     )?;
-    d.set_item(
-        "static_force_n",
-        ds.iter()
-            .map(|x| x.force_n)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-    )?;
+    d.set_item("static_force_n", column(py, ds, |x| x.force_n))?;
     if let Some(r) = range {
-        d.set_item(
-            "min_force_n",
-            r.iter().map(|x| x[0]).collect::<Vec<_>>().into_pyarray(py),
-        )?;
-        d.set_item(
-            "max_force_n",
-            r.iter().map(|x| x[1]).collect::<Vec<_>>().into_pyarray(py),
-        )?;
+        d.set_item("min_force_n", column(py, r, |x| x[0]))?;
+        d.set_item("max_force_n", column(py, r, |x| x[1]))?;
     }
     Ok(d)
+}
+
+/// One value of every item as a numpy column.
+fn column<'py, T, E: numpy::Element>(
+    py: Python<'py>,
+    items: &[T],
+    value: impl Fn(&T) -> E,
+) -> Bound<'py, numpy::PyArray1<E>> {
+    items.iter().map(value).collect::<Vec<E>>().into_pyarray(py)
 }
 
 fn stats_dict<'py>(py: Python<'py>, s: &en50318::Statistics) -> PyResult<Bound<'py, PyDict>> {
@@ -332,47 +302,21 @@ fn dynamics_static<'py>(
     let d = PyDict::new(py);
     d.set_item("info", model_info(py, &Summary::of_model(&model))?)?;
     d.set_item("droppers", droppers(py, &model.catenary.droppers, None)?)?;
-    d.set_item(
-        "x_m",
-        c.contact_wires[0]
-            .iter()
-            .map(|&n| s.coords[n][0])
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-    )?;
+    d.set_item("x_m", column(py, &c.contact_wires[0], |&n| s.coords[n][0]))?;
     d.set_item(
         "contact_y_m",
-        c.contact_wires[0]
-            .iter()
-            .map(|&n| s.coords[n][1])
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
+        column(py, &c.contact_wires[0], |&n| s.coords[n][1]),
     )?;
     d.set_item(
         "contact_z_m",
-        c.contact_wires[0]
-            .iter()
-            .map(|&n| s.coords[n][2])
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
+        column(py, &c.contact_wires[0], |&n| s.coords[n][2]),
     )?;
     d.set_item(
         "messenger_z_m",
-        c.messenger_wires[0]
-            .iter()
-            .map(|&n| s.coords[n][2])
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
+        column(py, &c.messenger_wires[0], |&n| s.coords[n][2]),
     )?;
     d.set_item("elasticity_m_n", e.into_pyarray(py))?;
-    d.set_item(
-        "support_force_n",
-        c.supports
-            .iter()
-            .map(|x| x.force_n)
-            .collect::<Vec<_>>()
-            .into_pyarray(py),
-    )?;
+    d.set_item("support_force_n", column(py, &c.supports, |x| x.force_n))?;
     Ok(d)
 }
 
