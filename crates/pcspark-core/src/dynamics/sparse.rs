@@ -146,6 +146,14 @@ pub struct Cholesky {
     /// of L̃ from the bottom up), so that the backward pass is a forward substitution too.
     forward: Band,
     backward: Band,
+    /// The solve's three moves between b and the passes' unknowns (positions past the passes'
+    /// zero headers; a segment's padding rows take anything and give nothing): the DOF of b at
+    /// each position of the forward unknowns; the position of the forward unknown and the
+    /// pivot's inverse at each position of the backward unknowns (0 at padding); and every
+    /// coupled DOF with its position in the backward unknowns.
+    gather: Vec<u32>,
+    middle: Vec<(u32, f64)>,
+    scatter: Vec<(u32, u32)>,
 }
 
 impl Cholesky {
@@ -185,6 +193,9 @@ impl Cholesky {
             inv_pivot: vec![0.0; m],
             forward: Band::new(&[], |_, _| 0.0)?,
             backward: Band::new(&[], |_, _| 0.0)?,
+            gather: Vec::new(),
+            middle: Vec::new(),
+            scatter: Vec::new(),
         };
         chol.refactor(a)?;
         Ok(chol)
@@ -301,7 +312,28 @@ impl Cholesky {
             .map(|kb| (kb - (last[m - 1 - kb] - (m - 1 - kb))) as u32)
             .collect();
         self.backward = Band::new(&back_first, |kb, jb| entry(m - 1 - jb, m - 1 - kb))?;
+        self.moves();
         Ok(())
+    }
+
+    /// The solve's moves between b and the passes' unknowns (see the fields).
+    fn moves(&mut self) {
+        let m = self.order.len();
+        let head = self.forward.header_len();
+        let (y, y_slot) = self.forward.unknowns();
+        self.gather = vec![0; y.len() - head];
+        for (&s, &i) in y_slot.iter().zip(&self.order) {
+            self.gather[s as usize - head] = i;
+        }
+        let head = self.backward.header_len();
+        let (z, z_slot) = self.backward.unknowns();
+        self.middle = vec![(0, 0.0); z.len() - head];
+        for (k, &s) in z_slot.iter().enumerate() {
+            self.middle[s as usize - head] = (y_slot[m - 1 - k], self.inv_pivot[m - 1 - k]);
+        }
+        self.scatter = (self.order.iter().rev().zip(z_slot))
+            .map(|(&i, &s)| (i, s))
+            .collect();
     }
 
     /// L = L̃·D: divide each column by its diagonal, keep 1/D² (the pivots' inverses).
@@ -323,19 +355,22 @@ impl Cholesky {
     /// multiply-adds' effect on the last bits).
     pub fn solve_in_place(&mut self, b: &mut [f64]) {
         self.scale_decoupled(b);
-        let m = self.order.len();
-        let y = self.forward.unknowns();
-        for (yk, &i) in y.iter_mut().zip(&self.order) {
+        let head = self.forward.header_len();
+        let (y, _) = self.forward.unknowns();
+        for (yk, &i) in y[head..].iter_mut().zip(&self.gather) {
             *yk = b[i as usize];
         }
         self.forward.substitute();
-        let (y, z) = (self.forward.unknowns(), self.backward.unknowns());
-        for (k, zk) in z.iter_mut().enumerate() {
-            *zk = y[m - 1 - k] * self.inv_pivot[m - 1 - k];
+        let head = self.backward.header_len();
+        let (y, _) = self.forward.unknowns();
+        let (z, _) = self.backward.unknowns();
+        for (zk, &(s, p)) in z[head..].iter_mut().zip(&self.middle) {
+            *zk = y[s as usize] * p;
         }
         self.backward.substitute();
-        for (&i, &x) in self.order.iter().rev().zip(self.backward.unknowns().iter()) {
-            b[i as usize] = x;
+        let (x, _) = self.backward.unknowns();
+        for &(i, s) in &self.scatter {
+            b[i as usize] = x[s as usize];
         }
     }
 
@@ -348,26 +383,21 @@ impl Cholesky {
             self.scale_decoupled(x);
         }
         let m = self.order.len();
-        let y = self.forward.lane_unknowns();
-        for (yk, &i) in y.iter_mut().zip(&self.order) {
-            *yk = std::array::from_fn(|r| b[r][i as usize]);
+        let (y, slot) = self.forward.lane_unknowns();
+        for (&s, &i) in slot.iter().zip(&self.order) {
+            y[s as usize] = std::array::from_fn(|r| b[r][i as usize]);
         }
         self.forward.substitute_lanes();
-        let y = self.forward.lane_unknowns();
-        let y = &*y;
-        let z = self.backward.lane_unknowns();
-        for (k, zk) in z.iter_mut().enumerate() {
+        let (y, y_slot) = self.forward.lane_unknowns();
+        let (z, z_slot) = self.backward.lane_unknowns();
+        for (k, &s) in z_slot.iter().enumerate() {
             let p = self.inv_pivot[m - 1 - k];
-            *zk = y[m - 1 - k].map(|v| v * p);
+            z[s as usize] = y[y_slot[m - 1 - k] as usize].map(|v| v * p);
         }
         self.backward.substitute_lanes();
-        for (&i, x) in self
-            .order
-            .iter()
-            .rev()
-            .zip(self.backward.lane_unknowns().iter())
-        {
-            for (br, &xr) in b.iter_mut().zip(x) {
+        let (x, slot) = self.backward.lane_unknowns();
+        for (&i, &s) in self.order.iter().rev().zip(slot) {
+            for (br, &xr) in b.iter_mut().zip(&x[s as usize]) {
                 br[i as usize] = xr;
             }
         }
