@@ -148,12 +148,14 @@ fn solve(c: &mut Criterion) {
         let rhs: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
         println!(
             "{name}: {n} DOFs, {} coupled; nnz(L) faer AMD {}, faer in RCM order {}, \
-             RCM envelope {} (+ {} diagonal); factorisation {:.1} ms",
+             RCM envelope {} (+ {} diagonal), passes in {} segment(s) side by side; \
+             factorisation {:.1} ms",
             chol.coupled(),
             faer.values.len(),
             nnz_l_in_order(k, &chol),
             chol.envelope_len(),
             chol.coupled(),
+            chol.segments(),
             factor_s * 1e3
         );
         let (faer_s, chol_s, ratio) = compare(&rhs, &mut |b| faer.solve_in_place(b), &mut |b| {

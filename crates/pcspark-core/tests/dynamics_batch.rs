@@ -4,6 +4,7 @@
 
 use pcspark_core::Error;
 use pcspark_core::dynamics::config::Stepping;
+use pcspark_core::dynamics::sparse::Cholesky;
 use pcspark_core::dynamics::{Batch, Config, Model, Run, RunOutput, factor_groups, simulate_many};
 
 /// The 2018 catenary shortened to 5 spans on a coarse mesh and time step (window on span 2).
@@ -58,7 +59,11 @@ fn assert_bit_identical(batched: &RunOutput, single: &RunOutput, lane: usize) {
 }
 
 fn check_lanes_equal_single_runs(stepping: Stepping) {
-    let models: Vec<Model> = lanes(stepping)
+    check_models_equal_single_runs(&lanes(stepping));
+}
+
+fn check_models_equal_single_runs(configs: &[Config]) {
+    let models: Vec<Model> = configs
         .iter()
         .map(|c| Model::new(c, SPEED_M_S).unwrap())
         .collect();
@@ -71,6 +76,24 @@ fn check_lanes_equal_single_runs(stepping: Stepping) {
         assert!(single.time_s.len() > 500, "{} steps", single.time_s.len());
         assert_bit_identical(&out, &single, k);
     }
+}
+
+/// The vertical plane (0.5 m elements: 1 100 rows), whose solves substitute four segments of
+/// the factor side by side and add their spikes: the four-lane solves of the batch keep every
+/// lane's bits.
+#[test]
+fn vertical_plane_lanes_with_segmented_solves_equal_their_single_runs() {
+    let configs: Vec<Config> = lanes(Stepping::OnePass)
+        .into_iter()
+        .map(|mut c| {
+            c.simulation.vertical_plane = true;
+            c.simulation.element_length_m = 0.5;
+            c
+        })
+        .collect();
+    let model = Model::new(&configs[0], SPEED_M_S).unwrap();
+    assert_eq!(Cholesky::new(model.k_eff()).unwrap().segments(), 4);
+    check_models_equal_single_runs(&configs);
 }
 
 /// One-pass stepping (the default): lanes step in lock-step, with different numbers of

@@ -194,7 +194,7 @@ struct Single;
 impl Pass<Layout> for Single {
     #[inline(always)]
     fn run<S: SubMul>(band: &Band, x: &mut Layout) {
-        band.segments::<S>(x);
+        band.pass::<S>(x);
     }
 }
 
@@ -369,7 +369,7 @@ impl Band {
     /// The one segment; or every segment on its own, side by side (one segment per vector
     /// lane), then the spikes.
     #[inline(always)]
-    fn segments<S: SubMul>(&self, layout: &mut Layout) {
+    fn pass<S: SubMul>(&self, layout: &mut Layout) {
         match layout {
             Layout::One { values, work } => {
                 let spill = |sp: &Spill, y: &[f64], rest: f64| {
@@ -563,12 +563,9 @@ impl Band {
         }
     }
 
-    /// Number of segments with rows (for the tests).
-    #[cfg(test)]
-    fn segment_count(&self) -> usize {
-        (0..SEGMENTS)
-            .filter(|&s| self.starts[s + 1] > self.starts[s])
-            .count()
+    /// Segments substituted side by side: [`SEGMENTS`], or 1 for a triangle not cut.
+    pub fn segments(&self) -> usize {
+        self.side
     }
 }
 
@@ -876,7 +873,7 @@ mod tests {
             let want = reference(&first, entry, &b);
             let scale = want.iter().fold(1.0f64, |m, v| m.max(v.abs()));
             let mut band = Band::new(&first, entry).unwrap();
-            prop_assert_eq!(band.segment_count(), SEGMENTS);
+            prop_assert_eq!(band.segments(), SEGMENTS);
             for fused in [false, band.fused] {
                 band.fused = fused;
                 let singles: Vec<Vec<f64>> = (0..LANES).map(|r| {
@@ -920,16 +917,13 @@ mod tests {
     fn triangles_that_cannot_be_cut_are_one_segment() {
         let mut first: Vec<u32> = (0..2000u32).map(|k| k.saturating_sub(1)).collect();
         let mut band = Band::new(&first, |_, _| -1.0).unwrap();
-        assert_eq!(band.segment_count(), 1);
+        assert_eq!(band.segments(), 1);
         let want: Vec<f64> = (1..=2000).map(f64::from).collect();
         assert_eq!(substitute(&mut band, &vec![1.0; 2000]), want);
         first[1999] = 0;
-        assert_eq!(Band::new(&first, |_, _| 0.01).unwrap().segment_count(), 1);
+        assert_eq!(Band::new(&first, |_, _| 0.01).unwrap().segments(), 1);
         first[1999] = 1998;
-        assert_eq!(
-            Band::new(&first, |_, _| 0.01).unwrap().segment_count(),
-            SEGMENTS
-        );
+        assert_eq!(Band::new(&first, |_, _| 0.01).unwrap().segments(), SEGMENTS);
     }
 
     /// Rows of every length up to w, and a few longer, get the band of width w: each kernel

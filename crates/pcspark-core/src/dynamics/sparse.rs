@@ -350,6 +350,12 @@ impl Cholesky {
         }
     }
 
+    /// Segments of rows that each pass substitutes side by side (1, or 4 for a triangle that
+    /// stays in cache: see [`super::band`]).
+    pub fn segments(&self) -> usize {
+        self.forward.segments().max(self.backward.segments())
+    }
+
     /// Solve A·x = b in place: L̃·w = b (forward), z = D⁻²·w, L̃ᵀ·x = z (backward), both
     /// passes by [`Band::substitute`] (see there for the kernel and for the fused
     /// multiply-adds' effect on the last bits).
