@@ -213,6 +213,46 @@ impl Layout {
         values: Vec::new(),
         work: Vec::new(),
     };
+
+    /// The layout of `values` (`side` segments side by side) with unknowns for `rows` rows
+    /// (the W zero rows included).
+    fn new(values: Vec<f64>, side: usize, rows: usize) -> Layout {
+        if side == 1 {
+            return Layout::One {
+                values,
+                work: vec![0.0; rows],
+            };
+        }
+        Layout::Segments {
+            values: (values.chunks_exact(SEGMENTS))
+                .map(|c| std::array::from_fn(|s| c[s]))
+                .collect(),
+            work: vec![[0.0; SEGMENTS]; rows],
+        }
+    }
+}
+
+/// The band width of the triangle of rows `first`: the one of [`WIDTHS`] that costs least,
+/// counting [`ROW_COST`] per row and [`SPILL_COST`] per spill row.
+fn width_for(first: &[u32]) -> usize {
+    let m = first.len();
+    let len = |k: usize| k - first[k] as usize;
+    WIDTHS
+        .into_iter()
+        .min_by_key(|&w| {
+            let spill = (0..m).filter(|&k| len(k) > w).count();
+            m * (w + ROW_COST) + spill * SPILL_COST
+        })
+        .unwrap_or(NEAR)
+}
+
+/// `spills` (by row, then segment) ordered by segment, then row, and each segment's range.
+fn by_segment(spills: &[Spill]) -> (Vec<Spill>, [std::ops::Range<usize>; SEGMENTS]) {
+    let mut out = spills.to_vec();
+    out.sort_by_key(|sp| (sp.segment, sp.row));
+    let of = |x: u32| out.partition_point(|sp| sp.segment < x);
+    let ranges = std::array::from_fn(|s| of(s as u32)..of(s as u32 + 1));
+    (out, ranges)
 }
 
 impl Band {
@@ -220,14 +260,7 @@ impl Band {
     /// `entry(k, j)`.
     pub fn new(first: &[u32], entry: impl Fn(usize, usize) -> f64) -> Result<Band> {
         let m = first.len();
-        let len = |k: usize| k - first[k] as usize;
-        let width = WIDTHS
-            .into_iter()
-            .min_by_key(|&w| {
-                let spill = (0..m).filter(|&k| len(k) > w).count();
-                m * (w + ROW_COST) + spill * SPILL_COST
-            })
-            .unwrap_or(NEAR);
+        let width = width_for(first);
         let (starts, spikes) = cut(first, &entry, m * width);
         let spikes = Spikes::side_by_side(&spikes);
         let rows = (0..SEGMENTS)
@@ -265,26 +298,9 @@ impl Band {
                 }
             }
         }
-        let mut segment_spills = spills.clone();
-        segment_spills.sort_by_key(|sp| (sp.segment, sp.row));
-        let by_segment = std::array::from_fn(|s| {
-            let of = |x: u32| segment_spills.partition_point(|sp| sp.segment < x);
-            of(s as u32)..of(s as u32 + 1)
-        });
         spills.sort_by_key(|sp| (sp.row, sp.segment));
-        let layout = if side == 1 {
-            Layout::One {
-                values,
-                work: vec![0.0; m + width],
-            }
-        } else {
-            Layout::Segments {
-                values: (values.chunks_exact(SEGMENTS))
-                    .map(|c| std::array::from_fn(|s| c[s]))
-                    .collect(),
-                work: vec![[0.0; SEGMENTS]; rows + width],
-            }
-        };
+        let (segment_spills, by_segment) = by_segment(&spills);
+        let layout = Layout::new(values, side, rows + width);
         Ok(Band {
             width,
             side,
