@@ -67,10 +67,6 @@ const MIN_SEGMENT_ROWS: usize = 256;
 /// g·y_c is below the rounding of the unknowns (the triangle's entries are of order one).
 const SPIKE_TOLERANCE: f64 = 1.0 / (1u64 << 56) as f64;
 
-/// Most spikes of one segment (the columns of the previous segment that its rows reach);
-/// a triangle whose rows reach further back is one segment.
-const MAX_SPIKES: usize = 64;
-
 /// One value of every segment (or every lane): one 256-bit vector.
 pub type Seg = [f64; SEGMENTS];
 
@@ -135,9 +131,9 @@ struct Spike {
 
 /// The spikes of all segments side by side: row r of segment s takes
 /// y ← y − `g[c·R + r][s]`·y_{s−1}(`source[c][s]`) for c = 0..P in turn (zero entries where a
-/// segment has fewer than P spikes, or shorter ones, and in segment 0). No spike reaches the
-/// rows that the next segment's spikes read, so every term reads a final unknown, and the
-/// segments are corrected side by side.
+/// segment has fewer than P spikes, or shorter ones, and in segment 0). No spike reaches a row
+/// that a spike reads, so every term reads a final unknown whatever the order of the
+/// corrections, and the segments are corrected side by side.
 #[derive(Clone, Default)]
 struct Spikes {
     /// R: rows of the longest spike.
@@ -536,19 +532,11 @@ impl Band {
         if rows == 0 {
             return;
         }
-        let value = |s: usize, src: u32| match src {
-            u32::MAX => 0.0,
-            r => y[w + r as usize][s - 1],
-        };
-        let t = self.spikes.source.iter().map(|src| -> Seg {
-            std::array::from_fn(|s| if s == 0 { 0.0 } else { value(s, src[s]) })
-        });
-        let t: [Seg; MAX_SPIKES] = {
-            let mut a = [[0.0; SEGMENTS]; MAX_SPIKES];
-            a.iter_mut().zip(t).for_each(|(a, t)| *a = t);
-            a
-        };
-        for (g, tc) in self.spikes.g.chunks_exact(rows).zip(&t) {
+        for (g, src) in self.spikes.g.chunks_exact(rows).zip(&self.spikes.source) {
+            let tc: Seg = std::array::from_fn(|s| match src[s] {
+                u32::MAX => 0.0,
+                r => y[w + r as usize][s - 1],
+            });
             for (yr, gr) in y[w..w + rows].iter_mut().zip(g) {
                 *yr = std::array::from_fn(|s| yr[s] - gr[s] * tc[s]);
             }
@@ -587,9 +575,8 @@ impl Band {
 
 /// The segments' first rows (then m) of the triangle of rows `first` and their spikes:
 /// [`SEGMENTS`] of equal length if every one has [`MIN_SEGMENT_ROWS`], its rows reach no
-/// further back than the previous segment (nor more than [`MAX_SPIKES`] rows), no segment's
-/// spikes reach the rows that the next
-/// segment's spikes read, and the spikes hold at most `budget` entries; else one segment.
+/// further back than the previous segment, no spike reaches a row that a spike reads, and the
+/// spikes hold at most `budget` entries; else one segment.
 fn cut(
     first: &[u32],
     entry: &impl Fn(usize, usize) -> f64,
@@ -607,19 +594,15 @@ fn cut(
     let starts: [usize; SEGMENTS + 1] = std::array::from_fn(|s| (s * len).min(m));
     let mut spikes = Vec::new();
     let mut entries = 0;
-    // Rows of segment s − 1 that segment s's spikes reach, and the first row they read.
-    let mut reached = 0;
     for s in 1..SEGMENTS {
         let (lo, hi) = (starts[s], starts[s + 1]);
         let reach = (lo..hi).map(|k| first[k] as usize).min().unwrap_or(lo);
-        if reach < starts[s - 1] || reach - starts[s - 1] < reached || lo - reach > MAX_SPIKES {
+        if reach < starts[s - 1] {
             return whole;
         }
-        reached = 0;
         for c in reach..lo {
             let g = spike(first, entry, lo..hi, c);
             entries += g.len();
-            reached = reached.max(g.len());
             if entries > budget {
                 return whole;
             }
@@ -631,6 +614,10 @@ fn cut(
                 });
             }
         }
+    }
+    let longest = spikes.iter().map(|sp| sp.g.len()).max().unwrap_or(0);
+    if spikes.iter().any(|sp| sp.column < longest) {
+        return whole;
     }
     (starts, spikes)
 }
