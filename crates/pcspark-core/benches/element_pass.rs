@@ -76,7 +76,7 @@ fn baseline_pass(
         out[3 * a + 2] -= f;
         out[3 * b + 2] += f;
     }
-    let axes = if s.vertical_only { 2..3 } else { 1..3 };
+    let axes = if s.vertical_only() { 2..3 } else { 1..3 };
     for bend in &s.bends {
         for axis in axes.clone() {
             let m = bend.weight * bend.curvature(bend.nodes.map(|n| w(n, axis)));
@@ -145,10 +145,8 @@ fn element_pass(c: &mut Criterion) {
     for (name, file, speed_kmh) in cases {
         let m = model(file, speed_kmh);
         let s = &m.catenary.structure;
-        let rest = Structure {
-            bars: Vec::new(),
-            ..s.clone()
-        };
+        let mut rest = s.clone();
+        rest.bars.clear();
         let beta = m.config.catenary.damping.beta_s;
         let coef: Vec<f64> = (0..s.bars.len()).map(|i| 0.1 + 1e-4 * i as f64).collect();
         let (refs, baseline_refs) = (s.reference_bars(&coef, None), baseline_bars(s, &coef));

@@ -115,8 +115,14 @@ fn check_with_stability_at(s: &Structure, cases: u64, u_r: &[f64]) {
             "case {case}: relative difference {error:.2e}"
         );
         assert_eq!(slack, slack_reference, "case {case}: slack bars");
+        // The pass takes c·sin φ as √(c² − (c·n_r·n)²), which loses small angles to
+        // cancellation: an absolute error of about 2ε·c²/(c·sin φ), c ≤ 1 here. It matters in
+        // the vertical plane, whose droppers only turn as far as their ends' vertical motion
+        // tilts them (c·sin φ ≈ 10⁻⁶).
+        let cancellation = 4.0 * f64::EPSILON / rotation_reference;
         assert!(
-            (rotation - rotation_reference).abs() < 1e-9 * rotation_reference.max(1e-3),
+            (rotation - rotation_reference).abs()
+                < 1e-9 * rotation_reference.max(1e-3) + cancellation,
             "case {case}: rotation measure {rotation} vs {rotation_reference}"
         );
         let mut beyond = BarsBeyond::new(limit);

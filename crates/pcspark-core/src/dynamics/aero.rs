@@ -78,7 +78,8 @@ impl Wire {
 /// A loaded wire node.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Node {
-    node: usize,
+    /// The node's lateral and vertical degrees of freedom.
+    dofs: [usize; 2],
     wire: usize,
     length_m: f64,
     grid: GridPoint,
@@ -137,7 +138,7 @@ impl AeroLoad {
                     |f| f.locate(x(k)),
                 );
                 nodes.push(Node {
-                    node,
+                    dofs: [s.dof(node, 1), s.dof(node, 2)],
                     wire: w,
                     length_m: 0.5 * (left + right),
                     grid,
@@ -220,7 +221,7 @@ impl AeroLoad {
             let (gy, gz) = gusts
                 .as_ref()
                 .map_or((0.0, 0.0), |g| GridField::between(g, n.grid));
-            let (dy, dz) = (3 * n.node + 1, 3 * n.node + 2);
+            let [dy, dz] = n.dofs;
             let (wy, wz) = v.map_or((0.0, 0.0), |v| (v[dy], v[dz]));
             let vy = self.speed_m_s * self.along[0] + gy - wy;
             let vz = self.speed_m_s * self.along[1] + gz - wz;
@@ -253,10 +254,9 @@ impl AeroLoad {
             ];
             let off = 0.5 * (a[0][1] + a[1][0]);
             let c = [[a[0][0], off], [off, a[1][1]]];
-            let dofs = [3 * n.node + 1, 3 * n.node + 2];
             for (i, row) in c.iter().enumerate() {
                 for (j, &v) in row.iter().enumerate() {
-                    out.push((dofs[i], dofs[j], v * n.length_m));
+                    out.push((n.dofs[i], n.dofs[j], v * n.length_m));
                 }
             }
         }
@@ -292,7 +292,7 @@ mod tests {
         let (sin, cos) = theta.sin_cos();
         let load = AeroLoad {
             nodes: vec![Node {
-                node: 4,
+                dofs: [13, 14],
                 wire: 0,
                 length_m: 0.25,
                 grid: GridPoint {

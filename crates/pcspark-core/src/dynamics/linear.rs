@@ -52,7 +52,7 @@ impl BarBasis {
         let (st, shift_m) = match reference_u {
             Some(u) => (
                 bar_state(s, bar, u),
-                std::array::from_fn(|i| u[3 * c + i] - u[3 * a + i]),
+                std::array::from_fn(|i| u[s.dof(c, i)] - u[s.dof(a, i)]),
             ),
             None => (b.state(&s.coords[a], &s.coords[c]), [0.0; 3]),
         };
@@ -72,7 +72,8 @@ impl BarBasis {
         let st = bar_state(s, self.bar, u);
         let f = force_vector(&st);
         let [a, b] = s.bars[self.bar].nodes;
-        let du: [f64; 3] = std::array::from_fn(|i| u[3 * b + i] - u[3 * a + i] - self.shift_m[i]);
+        let du: [f64; 3] =
+            std::array::from_fn(|i| u[s.dof(b, i)] - u[s.dof(a, i)] - self.shift_m[i]);
         let k = &self.block;
         let out = std::array::from_fn(|i| {
             f[i] - self.force0_n[i] - (k[i][0] * du[0] + k[i][1] * du[1] + k[i][2] * du[2])
@@ -81,21 +82,16 @@ impl BarBasis {
     }
 }
 
-/// M·(a + α·v) − f_ext + f_int(0) + K₀·x at the free degrees of freedom of the catenary, in one
-/// pass: K₀ restricted to free × free (the fixed degrees of freedom never move, so their
-/// columns contribute nothing, and the residual zeroes their rows), assembled once. Its work
-/// scales with the free degrees of freedom, a third of them in the vertical plane, where the
-/// element loop ([`Structure::add_tangent_product`]) and the dense [`Inertia`] visit every one.
-///
-/// Numbered by free degree of freedom, K₀ is banded: the wires' nodes are numbered along
-/// them, so chords, bars and bends couple a row to the rows a few places away. Each offset
-/// that at least a quarter of the rows use is kept as a whole diagonal (zeros where a row
-/// lacks it), a loop over contiguous arrays that vectorises; the other entries (droppers,
-/// supports, wire ends) are kept as a list.
+/// M·(a + α·v) − f_ext + f_int(0) + K₀·x for the vertical plane's catenary, in one pass over
+/// its degrees of freedom, which are numbered node by node along the wires
+/// ([`Structure::dof`]): chords, droppers and bends couple a row to the rows a few places away,
+/// so K₀ is banded. Each offset that at least a quarter of the rows use is kept as a whole
+/// diagonal (zeros where a row lacks it), a loop over contiguous arrays that vectorises; the
+/// other entries (droppers, supports, wire ends) are kept as a list. K₀ leaves out the fixed
+/// degrees of freedom (they never move, and the residual zeroes their rows, which this pass
+/// leaves to it).
 #[derive(Debug, Clone, PartialEq)]
-struct FreeStiffness {
-    /// The free degree of freedom of each row.
-    rows: Vec<u32>,
+struct BandedStiffness {
     /// Lumped mass of each row, kg.
     mass_kg: Vec<f64>,
     /// f_int(0) − f_ext of each row (the static out-of-balance force, about zero), N.
@@ -106,32 +102,18 @@ struct FreeStiffness {
     scattered: Vec<(u32, u32, f64)>,
 }
 
-/// Scratch of [`FreeStiffness::set`]: x = u + β·v and the force of every row.
-#[derive(Debug, Clone, PartialEq)]
-struct FreeScratch {
-    x: Vec<f64>,
-    y: Vec<f64>,
-}
-
-impl FreeStiffness {
+impl BandedStiffness {
     /// From the triplets of K₀ (fixed degrees of freedom left out; duplicates are summed), the
     /// nodal masses and f_int(0) − f_ext of every degree of freedom of `s`.
     fn new(s: &Structure, k0: &[(usize, usize, f64)], out_of_balance_n: &[f64]) -> Self {
-        let fixed = &s.fixed;
-        let rows: Vec<usize> = (0..fixed.len()).filter(|&i| !fixed[i]).collect();
-        let n = rows.len();
-        let mut row_of = vec![usize::MAX; fixed.len()];
-        for (k, &i) in rows.iter().enumerate() {
-            row_of[i] = k;
-        }
+        let n = s.dofs();
         let mut by_offset: std::collections::BTreeMap<isize, Vec<(usize, f64)>> =
             std::collections::BTreeMap::new();
         for &(i, j, v) in k0 {
-            let (k, c) = (row_of[i], row_of[j]);
             by_offset
-                .entry(c as isize - k as isize)
+                .entry(j as isize - i as isize)
                 .or_default()
-                .push((k, v));
+                .push((i, v));
         }
         let (mut diagonals, mut scattered) = (Vec::new(), Vec::new());
         for (offset, entries) in by_offset {
@@ -148,54 +130,40 @@ impl FreeStiffness {
                 scattered.extend((0..n).filter(|&k| used[k]).map(at));
             }
         }
-        FreeStiffness {
-            mass_kg: rows.iter().map(|&i| s.mass_kg[i / 3]).collect(),
-            out_of_balance_n: rows.iter().map(|&i| out_of_balance_n[i]).collect(),
-            rows: rows.iter().map(|&i| i as u32).collect(),
+        BandedStiffness {
+            mass_kg: s.dof_masses_kg(),
+            out_of_balance_n: out_of_balance_n.to_vec(),
             diagonals,
             scattered,
         }
     }
 
-    /// Scratch for [`Self::set`].
-    fn scratch(&self) -> FreeScratch {
-        let n = self.rows.len();
-        FreeScratch {
-            x: vec![0.0; n],
-            y: vec![0.0; n],
+    /// out = M·(a + α·v) − f_ext + f_int(0) + K₀·(u + β·v) at every row (the fixed ones are
+    /// the residual's to zero; [`Inertia`] in the same pass); `x` is scratch.
+    fn set(&self, st: &State, damping: Damping, x: &mut Vec<f64>, out: &mut [f64]) {
+        let n = self.mass_kg.len();
+        let (u, v, a) = (&st.u[..n], &st.v[..n], &st.a[..n]);
+        let out = &mut out[..n];
+        x.resize(n, 0.0);
+        let rows = out.iter_mut().zip(x.iter_mut());
+        let state = u.iter().zip(v).zip(a);
+        let constants = self.mass_kg.iter().zip(&self.out_of_balance_n);
+        for (((o, xk), ((&u, &v), &a)), (&m, &f0)) in rows.zip(state).zip(constants) {
+            *xk = u + damping.beta_s * v;
+            *o = m * (a + damping.alpha_1_s * v) + f0;
         }
-    }
-
-    /// out = M·(a + α·v) − f_ext + f_int(0) + K₀·(u + β·v) at the free rows ([`Inertia`] in
-    /// the same pass, from the compact masses).
-    fn set(&self, st: &State, damping: Damping, scratch: &mut FreeScratch, out: &mut [f64]) {
-        let FreeScratch { x, y } = scratch;
-        let (u, v, a) = (&st.u[..], &st.v[..], &st.a[..]);
-        let rows = self
-            .rows
-            .iter()
-            .zip(&self.mass_kg)
-            .zip(&self.out_of_balance_n);
-        for ((xk, yk), ((&i, &m), &f0)) in x.iter_mut().zip(y.iter_mut()).zip(rows) {
-            let i = i as usize;
-            *xk = u[i] + damping.beta_s * v[i];
-            *yk = m * (a[i] + damping.alpha_1_s * v[i]) + f0;
-        }
-        let n = self.rows.len() as isize;
+        let n = n as isize;
         for (offset, d) in &self.diagonals {
             // The rows k with 0 ≤ k + offset < n.
             let (lo, hi) = ((-offset).clamp(0, n), (n - offset).clamp(0, n));
             let xs = &x[(lo + offset) as usize..(hi + offset) as usize];
             let (lo, hi) = (lo as usize, hi as usize);
-            for ((yk, dk), xk) in y[lo..hi].iter_mut().zip(&d[lo..hi]).zip(xs) {
-                *yk += dk * xk;
+            for ((o, dk), xk) in out[lo..hi].iter_mut().zip(&d[lo..hi]).zip(xs) {
+                *o += dk * xk;
             }
         }
         for &(k, c, v) in &self.scattered {
-            y[k as usize] += v * x[c as usize];
-        }
-        for (&i, &yk) in self.rows.iter().zip(y.iter()) {
-            out[i as usize] = yk;
+            out[k as usize] += v * x[c as usize];
         }
     }
 }
@@ -231,13 +199,12 @@ impl Inertia<'_> {
 /// How M·(a + α·v) − f_ext + f_int(0) + K₀·x is evaluated.
 #[derive(Debug, Clone, PartialEq)]
 enum LinearForce {
-    /// Over the free degrees of freedom, when at most half of them are free (the vertical
-    /// plane; measured in `docs/dynamics.md`).
-    Free(FreeStiffness),
+    /// As a banded matrix, for the vertical plane (measured in `docs/dynamics.md`).
+    Banded(BandedStiffness),
     /// Element by element with the bars' tangent blocks, when most degrees of freedom are free
     /// (3-D linearised cables): the blocks are less to stream per step than the diagonals of
     /// the 3-D K₀, some twenty with many zeros (measured: the product 45 % slower as
-    /// [`FreeStiffness`]).
+    /// [`BandedStiffness`]).
     Elements {
         /// f_int(0) per catenary degree of freedom, N.
         static_force_n: Vec<f64>,
@@ -273,13 +240,13 @@ impl Linearised {
             .map(|&bar| BarBasis::at(s, bar, dropper_reference_u))
             .collect();
         Linearised {
-            force: if 2 * s.fixed.iter().filter(|&&f| !f).count() <= s.dofs() {
+            force: if s.vertical_only() {
                 let out_of_balance: Vec<f64> = static_force_n
                     .iter()
                     .zip(&s.load_n)
                     .map(|(f, l)| f - l)
                     .collect();
-                LinearForce::Free(FreeStiffness::new(
+                LinearForce::Banded(BandedStiffness::new(
                     s,
                     &s.tangent_triplets(&zero),
                     &out_of_balance,
@@ -314,7 +281,7 @@ impl Linearised {
     ) -> usize {
         let u = &st.u[..];
         match &self.force {
-            LinearForce::Free(k) => k.set(st, damping, &mut rem.scratch, out),
+            LinearForce::Banded(k) => k.set(st, damping, &mut rem.scratch, out),
             LinearForce::Elements {
                 static_force_n,
                 blocks,
@@ -368,8 +335,8 @@ pub struct Remainder {
     /// Cable bars beyond the one-pass stability bound in this step, iterated like the droppers
     /// (their exact force's change over an update enters the remainder), with N(u) of each.
     iterated: Vec<(BarBasis, [f64; 3])>,
-    /// Scratch of [`Linearised::set_forces`].
-    scratch: FreeScratch,
+    /// Scratch of [`Linearised::set_forces`] (u + β·v in the vertical plane).
+    scratch: Vec<f64>,
 }
 
 impl Remainder {
@@ -384,13 +351,7 @@ impl Remainder {
             applied: Vec::new(),
             beyond: BarsBeyond::new(limit),
             iterated: Vec::new(),
-            scratch: match &lin.force {
-                LinearForce::Free(k) => k.scratch(),
-                LinearForce::Elements { .. } => FreeScratch {
-                    x: Vec::new(),
-                    y: Vec::new(),
-                },
-            },
+            scratch: Vec::new(),
         }
     }
 
@@ -405,9 +366,9 @@ impl Remainder {
                 let n = d.direction;
                 let g = std::array::from_fn(|i| {
                     let (dof, c) = if i < 3 {
-                        (3 * b + i, n[i])
+                        (s.dof(b, i), n[i])
                     } else {
-                        (3 * a + i - 3, -n[i - 3])
+                        (s.dof(a, i - 3), -n[i - 3])
                     };
                     (dof, if fixed[dof] { 0.0 } else { c })
                 });
@@ -477,7 +438,7 @@ impl Remainder {
             .chain(self.iterated.iter().map(|b| &b.0));
         for d in bars {
             for node in s.bars[d.bar].nodes {
-                for dof in 3 * node..3 * node + 3 {
+                for dof in (0..3).map(|axis| s.dof(node, axis)) {
                     if fixed[dof] {
                         r[dof] = 0.0;
                     }
@@ -502,8 +463,8 @@ fn force_vector(st: &BarState) -> [f64; 3] {
 fn add_pair(s: &Structure, bar: usize, f: &[f64; 3], out: &mut [f64]) {
     let [a, b] = s.bars[bar].nodes;
     for i in 0..3 {
-        out[3 * a + i] -= f[i];
-        out[3 * b + i] += f[i];
+        out[s.dof(a, i)] -= f[i];
+        out[s.dof(b, i)] += f[i];
     }
 }
 
@@ -562,14 +523,14 @@ mod tests {
         assert!(taut_checked > 3, "taut bars checked: {taut_checked}");
     }
 
-    /// The compact evaluation over the free degrees of freedom,
-    /// M·(a + α·v) − f_ext + f_int(0) + K₀·(u + β·v), equals the straightforward one (the dense
-    /// inertia loop, the exact internal force at u = 0 and the element loop over every bar's
-    /// 3×3 tangent block, chord, bend and spring) at every free row to rounding, and leaves the
-    /// fixed rows alone; pseudo-random u, v and a, zero at the fixed degrees of freedom, which
-    /// never move (coarse 5-span 2002 catenary, 3-D and vertical plane; about 0.1 s).
+    /// The banded evaluation M·(a + α·v) − f_ext + f_int(0) + K₀·(u + β·v) equals the
+    /// straightforward one (the dense inertia loop, the exact internal force at u = 0 and the
+    /// element loop over every bar's 3×3 tangent block, chord, bend and spring) at every free
+    /// row to rounding; pseudo-random u, v and a, zero at the fixed degrees of freedom, which
+    /// never move (coarse 5-span 2002 catenary, 3-D and vertical plane: the band holds for
+    /// any numbering, the vertical plane's keeps it narrow; about 0.1 s).
     #[test]
-    fn free_stiffness_product_equals_the_element_loop() {
+    fn banded_stiffness_product_equals_the_element_loop() {
         let text = include_str!("../../../../python/pcspark/data/en50318_2002.toml");
         let mut cat = Config::from_toml(text).unwrap().catenary;
         cat.spans = Some(5);
@@ -585,7 +546,7 @@ mod tests {
             let mut f0 = vec![0.0; n];
             s.add_internal_force(&zero, &mut f0);
             let out_of_balance: Vec<f64> = f0.iter().zip(&s.load_n).map(|(f, l)| f - l).collect();
-            let k = FreeStiffness::new(s, &s.tangent_triplets(&zero), &out_of_balance);
+            let k = BandedStiffness::new(s, &s.tangent_triplets(&zero), &out_of_balance);
             let moving = |i: usize, x: f64| if s.fixed[i] { 0.0 } else { x };
             let wave = |c: f64, amplitude: f64| -> Vec<f64> {
                 (0..n)
@@ -598,7 +559,7 @@ mod tests {
                 alpha_1_s: 0.3,
                 beta_s: 2e-3,
             };
-            let mass_kg: Vec<f64> = (0..n).map(|i| s.mass_kg[i / 3]).collect();
+            let mass_kg = s.dof_masses_kg();
             let inertia = Inertia {
                 mass_kg: &mass_kg,
                 load_n: &s.load_n,
@@ -611,11 +572,11 @@ mod tests {
             let x = |i: usize| st.u[i] + damping.beta_s * st.v[i];
             s.add_tangent_product(&blocks, x, 1.0, &mut expected);
             let mut got = vec![0.0; n];
-            k.set(&st, damping, &mut k.scratch(), &mut got);
+            k.set(&st, damping, &mut Vec::new(), &mut got);
             let scale = expected.iter().fold(0.0f64, |w, f| w.max(f.abs()));
             assert!(scale > 1.0, "a test state that moves the wires: {scale} N");
-            for i in 0..n {
-                let want = if s.fixed[i] { 0.0 } else { expected[i] };
+            for i in (0..n).filter(|&i| !s.fixed[i]) {
+                let want = expected[i];
                 assert!(
                     (got[i] - want).abs() <= 1e-11 * scale,
                     "vertical plane {vertical_plane}, dof {i}: {} N, element loop {want} N",

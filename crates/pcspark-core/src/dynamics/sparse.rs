@@ -124,12 +124,8 @@ pub struct Cholesky {
     decoupled: Vec<u32>,
     decoupled_inv: Vec<f64>,
     /// The decoupled DOFs whose diagonal is not exactly 1 and their inverse diagonals: a unit
-    /// row (a fixed DOF's, two thirds of all in the vertical plane) leaves b as it is.
+    /// row leaves b as it is.
     scaled: Vec<(u32, f64)>,
-    /// When the scaled DOFs are many, they are solved by one contiguous scaling of the whole
-    /// vector, which vectorises: the inverse diagonal at scaled DOFs and exactly 1 elsewhere
-    /// (so the other entries keep their bits).
-    dense_scale: Option<Vec<f64>>,
     /// Position in the elimination order of each DOF (`u32::MAX` for decoupled ones).
     position: Vec<u32>,
     /// The coupled DOFs in elimination order.
@@ -183,7 +179,6 @@ impl Cholesky {
             decoupled_inv: vec![0.0; decoupled.len()],
             decoupled,
             scaled: Vec::new(),
-            dense_scale: None,
             position,
             order,
             first,
@@ -220,13 +215,6 @@ impl Cholesky {
         let pairs = self.decoupled.iter().zip(&self.decoupled_inv);
         self.scaled
             .extend(pairs.filter(|p| *p.1 != 1.0).map(|(&i, &inv)| (i, inv)));
-        self.dense_scale = (4 * self.scaled.len() > self.n).then(|| {
-            let mut scale = vec![1.0; self.n];
-            for &(i, inv) in &self.scaled {
-                scale[i as usize] = inv;
-            }
-            scale
-        });
         Ok(())
     }
 
@@ -412,13 +400,8 @@ impl Cholesky {
     /// The decoupled DOFs of `b` divided by their diagonal (the rest of the solve leaves them).
     fn scale_decoupled(&self, b: &mut [f64]) {
         assert_eq!(b.len(), self.n, "right-hand side of the wrong length");
-        match &self.dense_scale {
-            Some(scale) => b.iter_mut().zip(scale).for_each(|(x, s)| *x *= s),
-            None => {
-                for &(i, inv) in &self.scaled {
-                    b[i as usize] *= inv;
-                }
-            }
+        for &(i, inv) in &self.scaled {
+            b[i as usize] *= inv;
         }
     }
 

@@ -84,7 +84,7 @@ pub fn elasticity_m_n(c: &Catenary, x_m: &[f64], force_n: f64) -> Result<Vec<f64
             let (_, nodes, w) = c.contact_point(wire, &zero, x);
             let mut extra = vec![0.0; s.dofs()];
             for k in 0..2 {
-                extra[3 * nodes[k] + 2] += force_n * w[k];
+                extra[s.dof(nodes[k], 2)] += force_n * w[k];
             }
             let u = solve(s, &extra, 1e-6 * force_n)?;
             let (z, _, _) = c.contact_point(wire, &u, x);

@@ -121,20 +121,83 @@ pub struct Structure {
     /// Fixed degrees of freedom.
     pub fixed: Vec<bool>,
     /// Only the vertical degrees of freedom move (every along-track and lateral one is fixed,
-    /// vertical-plane model): lateral bending, which would only load fixed rows, is skipped.
-    pub vertical_only: bool,
+    /// vertical-plane model; set by [`Self::keep_vertical_only`]): lateral bending, which would
+    /// only load fixed rows, is skipped.
+    vertical_only: bool,
     /// Constant external load per degree of freedom (gravity, balance weights, spring preload), N.
     pub load_n: Vec<f64>,
 }
 
 impl Structure {
-    /// Number of degrees of freedom.
+    /// Number of degrees of freedom: three per node, or in the vertical plane one per node and
+    /// the held one ([`Self::dof`]).
     pub fn dofs(&self) -> usize {
-        3 * self.coords.len()
+        if self.vertical_only {
+            self.coords.len() + 1
+        } else {
+            3 * self.coords.len()
+        }
+    }
+
+    /// The degree of freedom of `node` along `axis` (0 along track, 1 lateral, 2 vertical):
+    /// 3·node + axis. In the vertical plane ([`Self::vertical_only`]) only the vertical ones
+    /// are kept, numbered by node, and every along-track and lateral one is the one held degree
+    /// of freedom after them ([`Self::held_dof`]): fixed, its displacement always zero, so
+    /// that the state vectors hold the moving degrees of freedom only.
+    #[inline(always)]
+    pub fn dof(&self, node: usize, axis: usize) -> usize {
+        match (self.vertical_only, axis) {
+            (false, _) => 3 * node + axis,
+            (true, 2) => node,
+            (true, _) => self.held_dof(),
+        }
+    }
+
+    /// Whether only the vertical degrees of freedom are kept ([`Self::keep_vertical_only`]).
+    pub fn vertical_only(&self) -> bool {
+        self.vertical_only
+    }
+
+    /// The held degree of freedom of the vertical plane (see [`Self::dof`]).
+    pub fn held_dof(&self) -> usize {
+        self.coords.len()
+    }
+
+    /// Lumped mass of the node of every degree of freedom, kg (0 at the held one).
+    pub fn dof_masses_kg(&self) -> Vec<f64> {
+        let mut m = vec![0.0; self.dofs()];
+        for (node, &mass) in self.mass_kg.iter().enumerate() {
+            for axis in 0..3 {
+                m[self.dof(node, axis)] = mass;
+            }
+        }
+        if self.vertical_only {
+            m[self.held_dof()] = 0.0;
+        }
+        m
+    }
+
+    /// Keep only the vertical degrees of freedom (every along-track and lateral one fixed at
+    /// the reference state): the numbering of [`Self::dof`] with [`Self::vertical_only`].
+    pub fn keep_vertical_only(&mut self) {
+        let nodes = self.coords.len();
+        self.fixed = (0..nodes)
+            .map(|n| self.fixed[3 * n + 2])
+            .chain([true])
+            .collect();
+        self.load_n = (0..nodes)
+            .map(|n| self.load_n[3 * n + 2])
+            .chain([0.0])
+            .collect();
+        for s in &mut self.springs {
+            s.dof = if s.dof % 3 == 2 { s.dof / 3 } else { nodes };
+        }
+        self.vertical_only = true;
     }
 
     /// Add a node at `x` with no mass; returns its index.
     pub fn add_node(&mut self, x: [f64; 3]) -> usize {
+        debug_assert!(!self.vertical_only, "nodes are added in 3-D");
         self.coords.push(x);
         self.mass_kg.push(0.0);
         self.fixed.extend([false; 3]);
@@ -145,7 +208,14 @@ impl Structure {
     /// Add a lumped mass and its weight at `node`.
     pub fn add_mass(&mut self, node: usize, mass_kg: f64) {
         self.mass_kg[node] += mass_kg;
-        self.load_n[3 * node + 2] -= mass_kg * GRAVITY_M_S2;
+        let vertical = self.dof(node, 2);
+        self.load_n[vertical] -= mass_kg * GRAVITY_M_S2;
+    }
+
+    /// Fix the degree of freedom of `node` along `axis`.
+    pub fn fix(&mut self, node: usize, axis: usize) {
+        let dof = self.dof(node, axis);
+        self.fixed[dof] = true;
     }
 
     /// Current position of `node` for displacements `u`.
@@ -153,9 +223,9 @@ impl Structure {
     pub fn position(&self, u: &[f64], node: usize) -> [f64; 3] {
         let x = self.coords[node];
         [
-            x[0] + u[3 * node],
-            x[1] + u[3 * node + 1],
-            x[2] + u[3 * node + 2],
+            x[0] + u[self.dof(node, 0)],
+            x[1] + u[self.dof(node, 1)],
+            x[2] + u[self.dof(node, 2)],
         ]
     }
 
@@ -169,12 +239,16 @@ impl Structure {
             slack += usize::from(s.slack);
             for axis in 0..3 {
                 let f = s.force_n * s.n[axis];
-                out[3 * a + axis] -= f;
-                out[3 * b + axis] += f;
+                out[self.dof(a, axis)] -= f;
+                out[self.dof(b, axis)] += f;
             }
         }
-        self.add_chord_force(|n| self.coords[n][2] + u[3 * n + 2], 1.0, out);
-        self.add_bending_force(|n, axis| self.coords[n][axis] + u[3 * n + axis], 1.0, out);
+        self.add_chord_force(|n| self.coords[n][2] + u[self.dof(n, 2)], 1.0, out);
+        self.add_bending_force(
+            |n, axis| self.coords[n][axis] + u[self.dof(n, axis)],
+            1.0,
+            out,
+        );
         for s in &self.springs {
             out[s.dof] += s.stiffness_n_m * u[s.dof];
         }
@@ -279,8 +353,8 @@ impl Structure {
             }
             let bar = &self.bars[i];
             let [a, b] = bar.nodes;
-            let du = std::array::from_fn(|k| u[3 * b + k] - u[3 * a + k]);
-            let dv = std::array::from_fn(|k| v[3 * b + k] - v[3 * a + k]);
+            let du = std::array::from_fn(|k| u[self.dof(b, k)] - u[self.dof(a, k)]);
+            let dv = std::array::from_fn(|k| v[self.dof(b, k)] - v[self.dof(a, k)]);
             let (f, r2, s) = refs[i].force(du, dv, beta_s, bar.tension_only);
             slack += usize::from(s);
             rotation2 = rotation2.max(r2);
@@ -288,13 +362,13 @@ impl Structure {
                 beyond.bars.push(i as u32);
             }
             for k in 0..3 {
-                out[3 * a + k] -= f[k];
-                out[3 * b + k] += f[k];
+                out[self.dof(a, k)] -= f[k];
+                out[self.dof(b, k)] += f[k];
             }
             i += 1;
         }
         let w = |n: usize, axis: usize| {
-            let i = 3 * n + axis;
+            let i = self.dof(n, axis);
             self.coords[n][axis] + u[i] + beta_s * v[i]
         };
         self.add_chord_force(|n| w(n, 2), 1.0, out);
@@ -316,7 +390,7 @@ impl Structure {
                 continue;
             }
             let [a, b] = bar.nodes;
-            let d = std::array::from_fn(|k| r.chord_m[k] + (u[3 * b + k] - u[3 * a + k]));
+            let d = std::array::from_fn(|k| r.chord_m[k] + (u[self.dof(b, k)] - u[self.dof(a, k)]));
             let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
             if r.rotation2(&d, 1.0 / l) >= limit * limit {
                 out.push(i as u32);
@@ -375,8 +449,8 @@ impl Structure {
         for c in &self.chords {
             let [a, b] = c.nodes;
             let f = scale * c.stiffness_n_m * (z(b) - z(a));
-            out[3 * a + 2] -= f;
-            out[3 * b + 2] += f;
+            out[self.dof(a, 2)] -= f;
+            out[self.dof(b, 2)] += f;
         }
     }
 
@@ -405,7 +479,8 @@ impl Structure {
         let overlaps = |p: &Bend, q: &Bend| q.nodes[0] == p.nodes[1] && q.nodes[1] == p.nodes[2];
         let values = |n: usize| -> [f64; N] { std::array::from_fn(|k| w(n, first_axis + k)) };
         let mut add = |n: usize, f: [f64; N]| {
-            let o = &mut out[3 * n + first_axis..3 * n + first_axis + N];
+            let first = self.dof(n, first_axis);
+            let o = &mut out[first..first + N];
             o.iter_mut().zip(f).for_each(|(o, f)| *o += f);
         };
         for chain in self.bends.chunk_by(overlaps) {
@@ -459,18 +534,18 @@ impl Structure {
         for (bar, k) in self.bars.iter().zip(blocks) {
             let [a, b] = bar.nodes;
             let d = [
-                x(3 * b) - x(3 * a),
-                x(3 * b + 1) - x(3 * a + 1),
-                x(3 * b + 2) - x(3 * a + 2),
+                x(self.dof(b, 0)) - x(self.dof(a, 0)),
+                x(self.dof(b, 1)) - x(self.dof(a, 1)),
+                x(self.dof(b, 2)) - x(self.dof(a, 2)),
             ];
             for i in 0..3 {
                 let f = scale * (k[i][0] * d[0] + k[i][1] * d[1] + k[i][2] * d[2]);
-                out[3 * a + i] -= f;
-                out[3 * b + i] += f;
+                out[self.dof(a, i)] -= f;
+                out[self.dof(b, i)] += f;
             }
         }
-        self.add_chord_force(|n| x(3 * n + 2), scale, out);
-        self.add_bending_force(|n, axis| x(3 * n + axis), scale, out);
+        self.add_chord_force(|n| x(self.dof(n, 2)), scale, out);
+        self.add_bending_force(|n, axis| x(self.dof(n, axis)), scale, out);
         for s in &self.springs {
             out[s.dof] += scale * s.stiffness_n_m * x(s.dof);
         }
@@ -487,15 +562,15 @@ impl Structure {
             let k = bar.tangent_block(&s);
             for (i, row) in k.iter().enumerate() {
                 for (j, &kij) in row.iter().enumerate() {
-                    t.push((3 * a + i, 3 * a + j, kij));
-                    t.push((3 * b + i, 3 * b + j, kij));
-                    t.push((3 * a + i, 3 * b + j, -kij));
-                    t.push((3 * b + i, 3 * a + j, -kij));
+                    t.push((self.dof(a, i), self.dof(a, j), kij));
+                    t.push((self.dof(b, i), self.dof(b, j), kij));
+                    t.push((self.dof(a, i), self.dof(b, j), -kij));
+                    t.push((self.dof(b, i), self.dof(a, j), -kij));
                 }
             }
         }
         for c in &self.chords {
-            let [a, b] = c.nodes.map(|n| 3 * n + 2);
+            let [a, b] = c.nodes.map(|n| self.dof(n, 2));
             let k = c.stiffness_n_m;
             t.extend([(a, a, k), (b, b, k), (a, b, -k), (b, a, -k)]);
         }
@@ -504,8 +579,8 @@ impl Structure {
                 for (p, &np) in bend.nodes.iter().enumerate() {
                     for (q, &nq) in bend.nodes.iter().enumerate() {
                         t.push((
-                            3 * np + axis,
-                            3 * nq + axis,
+                            self.dof(np, axis),
+                            self.dof(nq, axis),
                             bend.weight * bend.coef[p] * bend.coef[q],
                         ));
                     }

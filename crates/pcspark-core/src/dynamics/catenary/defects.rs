@@ -111,9 +111,10 @@ impl Catenary {
             };
             d.unstrained_length_m = bar.l0_m;
         }
-        for (node, x) in s.coords.iter_mut().enumerate() {
-            for axis in 0..3 {
-                x[axis] += u[3 * node + axis];
+        for node in 0..s.coords.len() {
+            let d: [f64; 3] = std::array::from_fn(|axis| u[s.dof(node, axis)]);
+            for (x, d) in s.coords[node].iter_mut().zip(d) {
+                *x += d;
             }
         }
         for sp in &s.springs {
@@ -126,7 +127,7 @@ impl Catenary {
                 .map_or(0.0, |sp| sp.stiffness_n_m)
         };
         for sup in &mut self.supports {
-            let dof = 3 * sup.node + 2;
+            let dof = s.dof(sup.node, 2);
             sup.force_n -= arm_n_m(dof) * u[dof];
         }
         self.shape_residual_n = self.out_of_balance_n();

@@ -113,10 +113,7 @@ impl Catenary {
                 stiffness_n_m: st.force_n / st.l_m,
             });
         }
-        for node in 0..s.coords.len() {
-            s.fixed[3 * node..3 * node + 2].fill(true);
-        }
-        s.vertical_only = true;
+        s.keep_vertical_only();
         self
     }
 
@@ -127,7 +124,7 @@ impl Catenary {
         let (nodes, w) = self.element_at(wire, x_m);
         let s = &self.structure;
         let [a, b] = nodes;
-        let z = w[0] * (s.coords[a][2] + u[3 * a + 2]) + w[1] * (s.coords[b][2] + u[3 * b + 2]);
+        let z = w[0] * (s.coords[a][2] + u[s.dof(a, 2)]) + w[1] * (s.coords[b][2] + u[s.dof(b, 2)]);
         (z, nodes, w)
     }
 
@@ -136,7 +133,7 @@ impl Catenary {
         let (nodes, w) = self.element_at(wire, x_m);
         let s = &self.structure;
         (0..2)
-            .map(|k| w[k] * (s.coords[nodes[k]][1] + u[3 * nodes[k] + 1]))
+            .map(|k| w[k] * (s.coords[nodes[k]][1] + u[s.dof(nodes[k], 1)]))
             .sum()
     }
 
@@ -196,7 +193,7 @@ impl Catenary {
             s.load_n[sp.dof] += r[sp.dof];
         }
         for sup in &mut self.supports {
-            sup.force_n = r[3 * sup.node + 2];
+            sup.force_n = r[s.dof(sup.node, 2)];
         }
         self.shape_residual_n = self.out_of_balance_n();
     }
@@ -479,10 +476,13 @@ fn add_wire(s: &mut Structure, nodes: &[usize], mass_kg: &[f64], tension_n: f64,
         s.add_mass(node, mass_kg[k]);
     }
     let (first, last) = (nodes[0], nodes[nodes.len() - 1]);
-    s.fixed[3 * first..3 * first + 3].fill(true);
-    s.fixed[3 * last + 1] = true;
-    s.fixed[3 * last + 2] = true;
-    s.load_n[3 * last] += tension_n;
+    for axis in 0..3 {
+        s.fix(first, axis);
+    }
+    s.fix(last, 1);
+    s.fix(last, 2);
+    let along = s.dof(last, 0);
+    s.load_n[along] += tension_n;
 }
 
 fn add_droppers(
@@ -535,15 +535,15 @@ fn add_supports(
     let intermediate = mesh.supports.len() - 1;
     for (index, &i) in mesh.supports.iter().enumerate().take(intermediate).skip(1) {
         s.springs.push(Spring {
-            dof: 3 * cw[i] + 2,
+            dof: s.dof(cw[i], 2),
             stiffness_n_m: cat.steady_arm.stiffness_n_m,
         });
         s.springs.push(Spring {
-            dof: 3 * mw[i] + 2,
+            dof: s.dof(mw[i], 2),
             stiffness_n_m: cat.messenger_support.stiffness_n_m,
         });
-        s.fixed[3 * cw[i] + 1] = true;
-        s.fixed[3 * mw[i] + 1] = true;
+        s.fix(cw[i], 1);
+        s.fix(mw[i], 1);
         out.push(Support {
             section: 0,
             index,

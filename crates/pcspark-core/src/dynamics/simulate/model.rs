@@ -98,7 +98,7 @@ impl Model {
             .collect();
         let dofs = n_cat + levels * pantographs.len();
         let s = &catenary.structure;
-        let mut mass_kg: Vec<f64> = (0..n_cat).map(|d| s.mass_kg[d / 3]).collect();
+        let mut mass_kg = s.dof_masses_kg();
         let mut load_n = s.load_n.clone();
         let mut fixed = s.fixed.clone();
         mass_kg.resize(dofs, 0.0);

@@ -25,6 +25,7 @@ impl Model {
         forces.fill(0.0);
         let ks = self.config.contact.stiffness_n_m;
         let mut out = out;
+        let s = &self.catenary.structure;
         for (p, panto) in self.pantographs.iter().enumerate() {
             for wire in self.wires_in_reach(u, p, t_s) {
                 let (penetration, nodes, w) = self.penetration_m(p, wire, u, t_s);
@@ -36,7 +37,7 @@ impl Model {
                 if let Some((r, sign)) = out.as_mut() {
                     r[panto.head_dof()] -= *sign * force;
                     for k in 0..2 {
-                        r[3 * nodes[k] + 2] += *sign * force * w[k];
+                        r[s.dof(nodes[k], 2)] += *sign * force * w[k];
                     }
                 }
             }
@@ -51,12 +52,13 @@ impl Model {
         nodes: [usize; 2],
         w: [f64; 2],
     ) -> ActiveContact {
-        let wire_dofs = nodes.map(|n| 3 * n + 2);
+        let s = &self.catenary.structure;
+        let wire_dofs = nodes.map(|n| s.dof(n, 2));
         let mut ahead = self
             .catenary
             .contact_nodes_ahead(wire, nodes[1])
             .iter()
-            .map(|&n| 3 * n + 2)
+            .map(|&n| s.dof(n, 2))
             .filter(|&d| !self.fixed[d]);
         ActiveContact {
             head_dof,
@@ -80,6 +82,7 @@ impl Model {
         r: &mut [f64],
     ) {
         let ks = self.config.contact.stiffness_n_m;
+        let s = &self.catenary.structure;
         for (p, panto) in self.pantographs.iter().enumerate() {
             for wire in self.wires_in_reach(u, p, t_s) {
                 let (penetration, nodes, w) = self.penetration_m(p, wire, u, t_s);
@@ -90,7 +93,7 @@ impl Model {
                 let change = penalty_force_n(ks, penetration) - linear;
                 r[panto.head_dof()] += change;
                 for k in 0..2 {
-                    r[3 * nodes[k] + 2] -= change * w[k];
+                    r[s.dof(nodes[k], 2)] -= change * w[k];
                 }
             }
         }
@@ -100,10 +103,11 @@ impl Model {
     /// Largest |r| at the heads' and contact points' degrees of freedom, fixed ones zeroed.
     pub(super) fn contact_worst(&self, u: &[f64], t_s: f64, r: &mut [f64]) -> f64 {
         let mut worst = 0.0f64;
+        let s = &self.catenary.structure;
         for (p, panto) in self.pantographs.iter().enumerate() {
             for wire in self.wires_in_reach(u, p, t_s) {
                 let (_, nodes, _) = self.penetration_m(p, wire, u, t_s);
-                for dof in [panto.head_dof(), 3 * nodes[0] + 2, 3 * nodes[1] + 2] {
+                for dof in [panto.head_dof(), s.dof(nodes[0], 2), s.dof(nodes[1], 2)] {
                     if self.fixed[dof] {
                         r[dof] = 0.0;
                     }

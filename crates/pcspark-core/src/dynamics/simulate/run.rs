@@ -191,14 +191,15 @@ impl<'m, F: Borrow<Factor>> Run<'m, F> {
             out.frame_displacement_m[p].push(self.state.u[panto.first_dof + panto.levels() - 1]);
             out.contact_lateral_m[p].push(m.contact_lateral_m(&self.state.u, p, t));
         }
+        let s = &m.catenary.structure;
+        let u = &self.state.u;
         for (k, &n) in m.monitor_nodes.iter().enumerate() {
-            out.monitor_lateral_m[k].push(self.state.u[3 * n + 1]);
-            out.monitor_vertical_m[k].push(self.state.u[3 * n + 2]);
+            out.monitor_lateral_m[k].push(u[s.dof(n, 1)]);
+            out.monitor_vertical_m[k].push(u[s.dof(n, 2)]);
         }
         for (k, sup) in m.catenary.supports.iter().enumerate() {
-            out.support_uplift_m[k].push(self.state.u[3 * sup.node + 2]);
+            out.support_uplift_m[k].push(u[s.dof(sup.node, 2)]);
         }
-        let s = &m.catenary.structure;
         for (k, d) in m.catenary.droppers.iter().enumerate() {
             let bar = &s.bars[d.bar];
             let f = bar

@@ -67,7 +67,7 @@ pub(super) fn pressed_start(
         let x = start - p.offset_m;
         let (_, nodes, w) = catenary.contact_point(running(x), &zero, x);
         for k in 0..2 {
-            extra[3 * nodes[k] + 2] += uplift * w[k];
+            extra[s.dof(nodes[k], 2)] += uplift * w[k];
         }
     }
     let u = statics::solve(s, &extra, 1e-4)?;
