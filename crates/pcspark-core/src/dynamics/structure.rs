@@ -128,6 +128,12 @@ pub struct Structure {
     pub load_n: Vec<f64>,
 }
 
+/// 3·node + axis: the numbering of a 3-D structure ([`Structure::dof`]).
+#[inline(always)]
+fn nodal_dof(node: usize, axis: usize) -> usize {
+    3 * node + axis
+}
+
 impl Structure {
     /// Number of degrees of freedom: three per node, or in the vertical plane one per node and
     /// the held one ([`Self::dof`]).
@@ -146,11 +152,17 @@ impl Structure {
     /// that the state vectors hold the moving degrees of freedom only.
     #[inline(always)]
     pub fn dof(&self, node: usize, axis: usize) -> usize {
-        match (self.vertical_only, axis) {
-            (false, _) => 3 * node + axis,
-            (true, 2) => node,
-            (true, _) => self.held_dof(),
+        if self.vertical_only {
+            self.vertical_dof(node, axis)
+        } else {
+            nodal_dof(node, axis)
         }
+    }
+
+    /// [`Self::dof`] in the vertical plane.
+    #[inline(always)]
+    fn vertical_dof(&self, node: usize, axis: usize) -> usize {
+        if axis == 2 { node } else { self.held_dof() }
     }
 
     /// Whether only the vertical degrees of freedom are kept ([`Self::keep_vertical_only`]).
@@ -243,9 +255,11 @@ impl Structure {
                 out[self.dof(b, axis)] += f;
             }
         }
-        self.add_chord_force(|n| self.coords[n][2] + u[self.dof(n, 2)], 1.0, out);
+        let dof = |n, axis| self.dof(n, axis);
+        self.add_chord_force(dof, |n| self.coords[n][2] + u[dof(n, 2)], 1.0, out);
         self.add_bending_force(
-            |n, axis| self.coords[n][axis] + u[self.dof(n, axis)],
+            dof,
+            |n, axis| self.coords[n][axis] + u[dof(n, axis)],
             1.0,
             out,
         );
@@ -328,6 +342,26 @@ impl Structure {
         out: &mut [f64],
         beyond: &mut BarsBeyond,
     ) -> (usize, f64) {
+        if self.vertical_only {
+            let dof = |n, axis| self.vertical_dof(n, axis);
+            self.dynamic_force(dof, refs, u, v, beta_s, out, beyond)
+        } else {
+            self.dynamic_force(nodal_dof, refs, u, v, beta_s, out, beyond)
+        }
+    }
+
+    /// [`Self::add_dynamic_force`] with the numbering `dof` ([`Self::dof`]) compiled in.
+    #[allow(clippy::too_many_arguments)]
+    fn dynamic_force(
+        &self,
+        dof: impl Fn(usize, usize) -> usize + Copy,
+        refs: &[ReferenceBar],
+        u: &[f64],
+        v: &[f64],
+        beta_s: f64,
+        out: &mut [f64],
+        beyond: &mut BarsBeyond,
+    ) -> (usize, f64) {
         assert_eq!(
             refs.len(),
             self.bars.len(),
@@ -353,8 +387,8 @@ impl Structure {
             }
             let bar = &self.bars[i];
             let [a, b] = bar.nodes;
-            let du = std::array::from_fn(|k| u[self.dof(b, k)] - u[self.dof(a, k)]);
-            let dv = std::array::from_fn(|k| v[self.dof(b, k)] - v[self.dof(a, k)]);
+            let du = std::array::from_fn(|k| u[dof(b, k)] - u[dof(a, k)]);
+            let dv = std::array::from_fn(|k| v[dof(b, k)] - v[dof(a, k)]);
             let (f, r2, s) = refs[i].force(du, dv, beta_s, bar.tension_only);
             slack += usize::from(s);
             rotation2 = rotation2.max(r2);
@@ -362,17 +396,17 @@ impl Structure {
                 beyond.bars.push(i as u32);
             }
             for k in 0..3 {
-                out[self.dof(a, k)] -= f[k];
-                out[self.dof(b, k)] += f[k];
+                out[dof(a, k)] -= f[k];
+                out[dof(b, k)] += f[k];
             }
             i += 1;
         }
         let w = |n: usize, axis: usize| {
-            let i = self.dof(n, axis);
+            let i = dof(n, axis);
             self.coords[n][axis] + u[i] + beta_s * v[i]
         };
-        self.add_chord_force(|n| w(n, 2), 1.0, out);
-        self.add_bending_force(w, 1.0, out);
+        self.add_chord_force(dof, |n| w(n, 2), 1.0, out);
+        self.add_bending_force(dof, w, 1.0, out);
         for s in &self.springs {
             out[s.dof] += s.stiffness_n_m * (u[s.dof] + beta_s * v[s.dof]);
         }
@@ -445,23 +479,35 @@ impl Structure {
     }
 
     /// Chord forces `scale`·k·(z_b − z_a) for the vertical values `z(node)`.
-    fn add_chord_force(&self, z: impl Fn(usize) -> f64, scale: f64, out: &mut [f64]) {
+    fn add_chord_force(
+        &self,
+        dof: impl Fn(usize, usize) -> usize,
+        z: impl Fn(usize) -> f64,
+        scale: f64,
+        out: &mut [f64],
+    ) {
         for c in &self.chords {
             let [a, b] = c.nodes;
             let f = scale * c.stiffness_n_m * (z(b) - z(a));
-            out[self.dof(a, 2)] -= f;
-            out[self.dof(b, 2)] += f;
+            out[dof(a, 2)] -= f;
+            out[dof(b, 2)] += f;
         }
     }
 
     /// Bending forces `scale`·E·I·κ·∂κ/∂w for the transverse values `w(node, axis)`, both
     /// transverse axes at once in 3-D (adjacent in every array: one two-lane operation), see
     /// [`Self::add_bending_axes`].
-    fn add_bending_force(&self, w: impl Fn(usize, usize) -> f64, scale: f64, out: &mut [f64]) {
+    fn add_bending_force(
+        &self,
+        dof: impl Fn(usize, usize) -> usize,
+        w: impl Fn(usize, usize) -> f64,
+        scale: f64,
+        out: &mut [f64],
+    ) {
         if self.vertical_only {
-            self.add_bending_axes::<1>(2, w, scale, out);
+            self.add_bending_axes::<1>(dof, 2, w, scale, out);
         } else {
-            self.add_bending_axes::<2>(1, w, scale, out);
+            self.add_bending_axes::<2>(dof, 1, w, scale, out);
         }
     }
 
@@ -471,6 +517,7 @@ impl Structure {
     /// and w read once per node.
     fn add_bending_axes<const N: usize>(
         &self,
+        dof: impl Fn(usize, usize) -> usize,
         first_axis: usize,
         w: impl Fn(usize, usize) -> f64,
         scale: f64,
@@ -479,7 +526,7 @@ impl Structure {
         let overlaps = |p: &Bend, q: &Bend| q.nodes[0] == p.nodes[1] && q.nodes[1] == p.nodes[2];
         let values = |n: usize| -> [f64; N] { std::array::from_fn(|k| w(n, first_axis + k)) };
         let mut add = |n: usize, f: [f64; N]| {
-            let first = self.dof(n, first_axis);
+            let first = dof(n, first_axis);
             let o = &mut out[first..first + N];
             o.iter_mut().zip(f).for_each(|(o, f)| *o += f);
         };
@@ -544,8 +591,9 @@ impl Structure {
                 out[self.dof(b, i)] += f;
             }
         }
-        self.add_chord_force(|n| x(self.dof(n, 2)), scale, out);
-        self.add_bending_force(|n, axis| x(self.dof(n, axis)), scale, out);
+        let dof = |n, axis| self.dof(n, axis);
+        self.add_chord_force(dof, |n| x(dof(n, 2)), scale, out);
+        self.add_bending_force(dof, |n, axis| x(dof(n, axis)), scale, out);
         for s in &self.springs {
             out[s.dof] += scale * s.stiffness_n_m * x(s.dof);
         }
