@@ -10,7 +10,7 @@ of both, and checks that every batched result equals its single run. ``--repeat`
 several times and prints the range (the development machine is shared: the best figure is the
 quietest, the range shows the noise).
 
-    python benches/batch_bench.py [--repeat 2] [--runs 8]
+    python benches/batch_bench.py [--repeat 2] [--runs 8] [--case vertical]
 """
 
 from __future__ import annotations
@@ -58,11 +58,12 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=1, help="alternations per case (range printed)")
     ap.add_argument("--runs", type=int, default=8, help="entries per batch")
+    ap.add_argument("--case", default="", help="only the cases whose label contains this text")
     args = ap.parse_args()
     print(f"one core, {args.runs} runs per batch, {args.repeat} alternation(s); times include building the models")
     print(f"{'case':28s} {'one by one (s)':>15s} {'batched (s)':>12s} {'wall ratio':>11s} {'CPU ratio':>10s} "
           f"{'runs/core-h single':>19s} {'runs/core-h batched':>20s} {'equal':>6s}")
-    for label, name, v, base in CASES:
+    for label, name, v, base in (c for c in CASES if args.case in c[0]):
         ov = entries(base, args.runs)
         walls, cpus, equal = {"single": [], "batch": []}, {"single": [], "batch": []}, True
         for _ in range(args.repeat):

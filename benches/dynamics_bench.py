@@ -1,5 +1,5 @@
 """Benchmark (not a test) of the pantograph–catenary dynamics against its real-time targets
-(target: ≥ 1× real time for 2002 @ 300 km/h, ≥ 0.8× for 2018 @ 320 km/h, ≥ 5× in the vertical plane).
+(target: ≥ 1× real time for 2002 @ 300 km/h, ≥ 0.8× for 2018 @ 320 km/h, ≥ 10× in the vertical plane).
 
 For each target (EN 50318:2002 at 300 km/h and EN 50318:2018 at 320 km/h in the default 3-D model,
 and the 2002 case with ``vertical_plane = true``) it prints the simulated seconds per wall second,
@@ -34,7 +34,7 @@ CONVERGED = {"simulation": {"stepping": "converged"}}
 CASES = [
     ("2002 @ 300, 3-D default (exact)", "en50318_2002", 300.0, None, 1.0),
     ("2018 @ 320, 3-D default (exact)", "en50318_2018", 320.0, None, 0.8),
-    ("2002 @ 300, vertical_plane", "en50318_2002", 300.0, PLANE, 5.0),
+    ("2002 @ 300, vertical_plane", "en50318_2002", 300.0, PLANE, 10.0),
     ("2002 @ 300, 3-D converged stepping", "en50318_2002", 300.0, CONVERGED, 1.0),
     ("2018 @ 320, 3-D converged stepping", "en50318_2018", 320.0, CONVERGED, 0.8),
     ("2002 @ 300, 3-D linearised cables", "en50318_2002", 300.0, LINEAR, 1.0),
@@ -59,12 +59,13 @@ def span(values: list[float], fmt: str = "{:.2f}") -> str:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeat", type=int, default=1, help="runs per case (range printed)")
+    ap.add_argument("--case", default="", help="only the cases whose label contains this text")
     args = ap.parse_args()
     print(f"one core, {args.repeat} run(s) per case; ratio = simulated s / wall s (wall includes building the model);")
     print("CPU: the same with the process's CPU time (on a shared machine, closer to a quiet core's wall time)")
     print(f"{'case':36s} {'DOFs':>6s} {'steps':>6s} {'it/step':>7s} {'wall (s)':>12s} {'× real time':>12s} {'× target':>11s} {'CPU (s)':>12s} {'CPU × real':>11s} {'CPU × tgt':>10s}")
     best_2018, best = {}, {}
-    for label, name, v, overrides, target in CASES:
+    for label, name, v, overrides, target in (c for c in CASES if args.case in c[0]):
         walls, cpus = [], []
         for _ in range(args.repeat):
             wall, cpu, info, steps, its = run_case(name, v, overrides)
@@ -83,7 +84,10 @@ def main() -> None:
         if name == "en50318_2018":
             best_2018[label] = (min(walls), min(cpus))
     for year in ("2002 @ 300", "2018 @ 320"):
-        default, converged = best[f"{year}, 3-D default (exact)"], best[f"{year}, 3-D converged stepping"]
+        labels = (f"{year}, 3-D default (exact)", f"{year}, 3-D converged stepping")
+        if not all(k in best for k in labels):
+            continue
+        default, converged = (best[k] for k in labels)
         print(f"{year}: default (one-pass) is {converged / default:.2f}× faster than the converged stepping")
     for label, (wall, cpu) in best_2018.items():
         print(f"runs per core-hour of the 2018 case ({label}): {3600.0 / wall:.0f} (wall), {3600.0 / cpu:.0f} (CPU)")
