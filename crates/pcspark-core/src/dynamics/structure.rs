@@ -194,15 +194,16 @@ impl Structure {
     pub fn keep_vertical_only(&mut self) {
         let nodes = self.coords.len();
         self.fixed = (0..nodes)
-            .map(|n| self.fixed[3 * n + 2])
+            .map(|n| self.fixed[nodal_dof(n, 2)])
             .chain([true])
             .collect();
         self.load_n = (0..nodes)
-            .map(|n| self.load_n[3 * n + 2])
+            .map(|n| self.load_n[nodal_dof(n, 2)])
             .chain([0.0])
             .collect();
         for s in &mut self.springs {
-            s.dof = if s.dof % 3 == 2 { s.dof / 3 } else { nodes };
+            let (node, axis) = (s.dof / 3, s.dof % 3);
+            s.dof = if axis == 2 { node } else { nodes };
         }
         self.vertical_only = true;
     }
