@@ -2,7 +2,7 @@
 //! residual's row mask ([`free_mask`]).
 
 /// The free degrees of freedom, ascending, as the maximal runs of consecutive indices that the
-/// stepping's loops visit ([`Self::for_each`], vectorised). Three per node in 3-D, one per node
+/// stepping's loops visit ([`Self::runs`], vectorised). Three per node in 3-D, one per node
 /// in the vertical plane ([`crate::dynamics::structure::Structure::dof`]): either way they form
 /// a few long runs between the fixed anchors.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,14 +25,10 @@ impl FreeDofs {
         self.0.iter().map(ExactSizeIterator::len).sum()
     }
 
-    /// Call `f` with every free degree of freedom, ascending.
-    #[inline(always)]
-    pub(super) fn for_each(&self, mut f: impl FnMut(usize)) {
-        for r in &self.0 {
-            for i in r.clone() {
-                f(i);
-            }
-        }
+    /// The runs of consecutive free degrees of freedom, ascending (loops over slices of them
+    /// vectorise and need no bounds check per element).
+    pub(super) fn runs(&self) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+        self.0.iter().cloned()
     }
 }
 

@@ -19,13 +19,25 @@ impl<F: Borrow<Factor>> Run<'_, F> {
         self.remainder.terms.clear();
         let (pu, pv, pa) = self.previous.slices();
         let u = &mut self.state.u[..];
-        m.free.for_each(|i| u[i] = nm.predict(pu[i], pv[i], pa[i]));
+        for r in m.free.runs() {
+            let previous = pu[r.clone()].iter().zip(&pv[r.clone()]).zip(&pa[r.clone()]);
+            for (u, ((&un, &vn), &an)) in u[r].iter_mut().zip(previous) {
+                *u = nm.predict(un, vn, an);
+            }
+        }
         for iteration in 1..=m.config.simulation.max_iterations {
             let (pu, pv, pa) = self.previous.slices();
-            let st = &mut self.state;
-            let (u, v, a) = (&st.u[..], &mut st.v[..], &mut st.a[..]);
-            m.free
-                .for_each(|i| (a[i], v[i]) = nm.kinematics(u[i], pu[i], pv[i], pa[i]));
+            let (u, v, a) = self.state.slices_mut();
+            for r in m.free.runs() {
+                let previous = pu[r.clone()].iter().zip(&pv[r.clone()]).zip(&pa[r.clone()]);
+                let now = u[r.clone()]
+                    .iter()
+                    .zip(v[r.clone()].iter_mut())
+                    .zip(&mut a[r]);
+                for (((&u, v), a), ((&un, &vn), &an)) in now.zip(previous) {
+                    (*a, *v) = nm.kinematics(u, un, vn, an);
+                }
+            }
             let pass = self.full_residual(t);
             if self.converged(t, pass.worst_n)? {
                 self.accept(pass.slack, iteration);
@@ -33,7 +45,12 @@ impl<F: Borrow<Factor>> Run<'_, F> {
             }
             self.newton_correction().await;
             let (d, u) = (&self.residual[..], &mut self.state.u[..]);
-            m.free.for_each(|i| u[i] -= d[i]);
+            for r in m.free.runs() {
+                u[r.clone()]
+                    .iter_mut()
+                    .zip(&d[r])
+                    .for_each(|(u, d)| *u -= d);
+            }
         }
         Err(not_converged(t, m))
     }
@@ -53,11 +70,14 @@ impl<F: Borrow<Factor>> Run<'_, F> {
         self.state.time_s += m.newmark.dt_s;
         let t = self.state.time_s;
         let (u, v, a) = self.state.slices_mut();
-        m.free.for_each(|i| {
-            let (un, vn, an) = (u[i], v[i], a[i]);
-            u[i] = nm.predict(un, vn, an);
-            (a[i], v[i]) = nm.kinematics(u[i], un, vn, an);
-        });
+        for r in m.free.runs() {
+            let (u, v, a) = (&mut u[r.clone()], &mut v[r.clone()], &mut a[r]);
+            for ((u, v), a) in u.iter_mut().zip(v.iter_mut()).zip(a.iter_mut()) {
+                let (un, vn, an) = (*u, *v, *a);
+                *u = nm.predict(un, vn, an);
+                (*a, *v) = nm.kinematics(*u, un, vn, an);
+            }
+        }
         let pass = self.full_residual(t);
         let mut slack = pass.slack;
         let mut worst = pass.worst_n;
@@ -84,12 +104,20 @@ impl<F: Borrow<Factor>> Run<'_, F> {
             // and zero at the fixed ones (zero right-hand side, decoupled in K_eff).
             let d = &mut self.residual[..];
             let (u, v, a) = self.state.slices_mut();
-            m.free.for_each(|i| {
-                let di = std::mem::take(&mut d[i]);
-                u[i] -= di;
-                a[i] -= ca * di;
-                v[i] -= cv * di;
-            });
+            for r in m.free.runs() {
+                let (d, u) = (&mut d[r.clone()], &mut u[r.clone()]);
+                let (v, a) = (&mut v[r.clone()], &mut a[r]);
+                let rows = d
+                    .iter_mut()
+                    .zip(u.iter_mut())
+                    .zip(v.iter_mut().zip(a.iter_mut()));
+                for ((d, u), (v, a)) in rows {
+                    let di = std::mem::take(d);
+                    *u -= di;
+                    *a -= ca * di;
+                    *v -= cv * di;
+                }
+            }
             let st = &self.state;
             slack = self.remainder.update(lin, s, &st.u, &mut self.residual);
             m.contact_remainder(
