@@ -553,6 +553,65 @@ fn one_pass_steps_beyond_their_stability_bound_are_iterated_to_convergence() {
     assert_within_acceptance_tolerances(&a, &b, 0.01);
 }
 
+/// The vertical plane numbers one DOF per node (the vertical one, by node) and one held DOF
+/// for every along-track and lateral one; its static out-of-balance force at u = 0 is the 3-D
+/// structure's at every vertical DOF (chords carry the cables' vertical force, the loads and
+/// support springs moved with their DOFs, the springs on the same vertical DOFs), and the held DOF is fixed and stays at zero
+/// through a run with droppers slackening (5 spans of 2018, an irregularity of 20 mm at 8 m).
+#[test]
+fn vertical_plane_numbers_one_dof_per_node_and_holds_the_others_at_zero() {
+    let mut c = short_2018(5, 0.5, 1e-3);
+    let cat = Catenary::build(&c.catenary, c.simulation.element_length_m).unwrap();
+    let full = cat
+        .structure
+        .static_residual(&vec![0.0; cat.structure.dofs()]);
+    let plane = cat.clone().into_vertical_plane();
+    let s = &plane.structure;
+    let nodes = s.coords.len();
+    assert_eq!(s.dofs(), nodes + 1);
+    assert!(s.fixed[s.held_dof()]);
+    let r = s.static_residual(&vec![0.0; s.dofs()]);
+    let scale = full.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1.0);
+    for n in 0..nodes {
+        assert_eq!((s.dof(n, 0), s.dof(n, 1), s.dof(n, 2)), (nodes, nodes, n));
+        let (x, y) = (full[cat.structure.dof(n, 2)], r[n]);
+        assert!(
+            (x - y).abs() <= 1e-9 * scale,
+            "node {n}: 3-D {x} N, plane {y} N"
+        );
+        assert_eq!(s.fixed[n], cat.structure.fixed[cat.structure.dof(n, 2)]);
+    }
+    let vertical_springs = |s: &pcspark_core::dynamics::structure::Structure| -> Vec<(usize, f64)> {
+        let node_of = |d: usize| (0..s.coords.len()).find(|&n| s.dof(n, 2) == d);
+        let on_vertical = s
+            .springs
+            .iter()
+            .filter_map(|sp| Some((node_of(sp.dof)?, sp.stiffness_n_m)));
+        on_vertical.collect()
+    };
+    let springs = vertical_springs(&cat.structure);
+    assert!(!springs.is_empty());
+    assert_eq!(
+        springs,
+        vertical_springs(s),
+        "support springs on the same vertical DOFs"
+    );
+    c.simulation.vertical_plane = true;
+    c.irregularity.amplitude_m = 0.02;
+    c.irregularity.wavelength_m = Some(8.0);
+    let model = Model::new(&c, 320.0 / 3.6).unwrap();
+    let mut run = Run::new(&model).unwrap();
+    let held = model.catenary.structure.held_dof();
+    for _ in 0..400 {
+        run.step().unwrap();
+        let u = run.state().u[held];
+        assert_eq!(u.to_bits(), 0, "held DOF at {u} m");
+    }
+    let out = run.finish().unwrap();
+    let slack: u32 = out.slack_droppers.iter().sum();
+    assert!(slack > 0, "droppers slacken in the test");
+}
+
 #[test]
 fn vertical_plane_model_reproduces_the_3d_statistics() {
     // 5 spans of the 2018 catenary at 320 km/h with the validation's numerics (h = 0.25 m,

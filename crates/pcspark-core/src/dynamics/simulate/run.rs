@@ -102,6 +102,12 @@ impl<'m, F: Borrow<Factor>> Run<'m, F> {
         run
     }
 
+    /// The current state: displacement, velocity and acceleration of every DOF (numbered by
+    /// [`crate::dynamics::structure::Structure::dof`], then the pantographs').
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
     /// Simulated time, s.
     pub fn time_s(&self) -> f64 {
         self.state.time_s
