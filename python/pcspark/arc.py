@@ -208,4 +208,45 @@ def run_arcs(
     )
 
 
-__all__ = ["ARC_DEFAULTS", "DEFAULT_MIN_ARC_S", "ArcModel", "ArcResult", "run_arcs"]
+def combine_arcs(results) -> ArcResult:
+    """Several arc runs over the same series and repetitions taken together (the contact points
+    of one pantograph): their events in order of repetition and start, their arcs and burning
+    times added up; NQ is the counted burning time of all of them over the run's time (arcs on
+    two points at once both count). One run combines to its own summary.
+
+    Parameters
+    ----------
+    results : sequence of ArcResult
+        Runs of equal duration, distance and repetitions.
+
+    Returns
+    -------
+    ArcResult
+    """
+    results = list(results)
+    if not results or not all(isinstance(r, ArcResult) for r in results):
+        raise ShapeError("results must be a non-empty sequence of pcspark.ArcResult")
+    first = results[0]
+    for k, r in enumerate(results[1:], 1):
+        if (r.repetitions, r.duration_s, r.distance_m, r.min_arc_s) != (first.repetitions, first.duration_s, first.distance_m, first.min_arc_s):
+            raise ShapeError(f"results[{k}] is not a run over the same series and repetitions as results[0]")
+    if len(results) == 1:
+        return first
+    e = pl.concat([r.events for r in results]).sort("repetition", "start_s", maintain_order=True)
+    reps, km = first.repetitions, first.distance_m / 1e3
+    duration_ms = e["duration_ms"]
+    counted = duration_ms.filter(duration_ms >= 1e3 * first.min_arc_s)
+    summary = {
+        "arcs": e.height / reps,
+        "counted_arcs": counted.len() / reps,
+        "nq_pct": 100.0 * (counted.sum() * 1e-3 + 0.0) / (first.duration_s * reps),
+        "arcs_per_km": e.height / (reps * km),
+        "arc_energy_j_per_km": (e["energy_j"].sum() + 0.0) / (reps * km),
+        "mean_arc_ms": float(duration_ms.sum() / e.height) if e.height else 0.0,
+        "max_arc_ms": float(duration_ms.max()) if e.height else 0.0,
+        "arc_peak_voltage_v": float(e["peak_voltage_v"].max()) if e.height else 0.0,
+    }
+    return ArcResult(e, summary, first.min_arc_s, first.duration_s, first.distance_m, reps, first.model)
+
+
+__all__ = ["ARC_DEFAULTS", "DEFAULT_MIN_ARC_S", "ArcModel", "ArcResult", "combine_arcs", "run_arcs"]

@@ -179,6 +179,10 @@ def read_config_file(path) -> str:
         raise ConfigError(f"configuration file '{path}' cannot be read: {reason}") from None
 
 
+#: The gap given to a contact wire out of the head's reach (no arc can burn or restrike there), m.
+OUT_OF_REACH_GAP_M = 1.0
+
+
 @dataclass
 class DynamicsResult:
     """One dynamics run: the result of :func:`simulate`.
@@ -190,12 +194,15 @@ class DynamicsResult:
         and in an overlap every other wire over the head within ± half its working width):
         ``time_s``, ``pantograph``, ``wire`` (0-based: the tension section), ``x_m`` (contact
         position along the line), ``force_n`` (that wire's contact force, unfiltered; 0 while
-        it does not touch the head), ``head_displacement_m``, ``gap_m`` (head to that wire). A
-        line of one section has one row per pantograph and step, ``wire`` 0.
+        it does not touch the head), ``head_displacement_m``, ``gap_m`` (head to that wire),
+        ``in_window`` (the contact point lies in the evaluation window ``info["window_m"]``;
+        the spans before and after it are run-in and run-out). A line of one section has one
+        row per pantograph and step, ``wire`` 0.
     contact_total : polars.DataFrame
         Per step and pantograph, summed over the wires: ``time_s``, ``pantograph``, ``x_m``,
         ``force_n`` (sum of the wires' forces), ``head_displacement_m``, ``gap_m`` (the
-        smallest gap of the wires in reach). The EN 50318 ``stats`` are of this force.
+        smallest gap of the wires in reach), ``in_window``. The EN 50318 ``stats`` are of this
+        force in the window: filter ``pl.col("in_window")`` before computing a spark rate.
     supports : polars.DataFrame
         ``time_s``, ``support_x_m``, ``uplift_m`` of the contact wire at each support.
     droppers : polars.DataFrame
@@ -228,12 +235,20 @@ class DynamicsResult:
         """Contact force of every wire on ``pantograph`` at every step, N: shape (wires, steps),
         0 where a wire is out of reach or contact (series for :func:`pcspark.spark_rate` per
         contact point; see :func:`pcspark.spark.split_current` for the current)."""
+        return self._per_wire(pantograph, "force_n", 0.0)
+
+    def wire_gaps(self, pantograph: int = 0) -> np.ndarray:
+        """Head-to-wire gap of every wire on ``pantograph`` at every step, m: shape (wires,
+        steps), :data:`OUT_OF_REACH_GAP_M` where a wire is out of reach."""
+        return self._per_wire(pantograph, "gap_m", OUT_OF_REACH_GAP_M)
+
+    def _per_wire(self, pantograph: int, column: str, fill: float) -> np.ndarray:
+        """A column of :attr:`contact` per wire and step of one pantograph, ``fill`` out of reach."""
         steps = self.contact_total.filter(pl.col("pantograph") == pantograph).height
         c = self.contact.filter(pl.col("pantograph") == pantograph)
-        wires = int(self.contact["wire"].max()) + 1
-        out = np.zeros((wires, steps))
+        out = np.full((int(self.contact["wire"].max()) + 1, steps), fill)
         index = np.searchsorted(self.steps["time_s"].to_numpy(), c["time_s"].to_numpy())
-        out[c["wire"].to_numpy(), index] = c["force_n"].to_numpy()
+        out[c["wire"].to_numpy(), index] = c[column].to_numpy()
         return out
 
     def pantograph_label(self, p: int) -> str:
@@ -262,7 +277,14 @@ def _wire_rows(raw: dict, p: int) -> pl.DataFrame:
             "head_displacement_m": raw["head_displacement_m"][p][step],
             "gap_m": gap[wire, step],
         }
-    )
+    ).with_columns(_in_window(raw["info"]["window_m"]))
+
+
+def _in_window(window_m) -> pl.Expr:
+    """``in_window``: the contact point lies in the evaluation window [start, end] along track
+    (the samples of the EN 50318 statistics)."""
+    lo, hi = window_m
+    return pl.col("x_m").is_between(lo, hi, closed="both").alias("in_window")
 
 
 def _result(raw: dict, wall_s: float | None) -> DynamicsResult:
@@ -280,7 +302,7 @@ def _result(raw: dict, wall_s: float | None) -> DynamicsResult:
                     "head_displacement_m": raw["head_displacement_m"][p],
                     "gap_m": raw["gap_m"][p],
                 }
-            )
+            ).with_columns(_in_window(raw["info"]["window_m"]))
             for p in range(n_p)
         ]
     )

@@ -12,16 +12,15 @@ import numpy as np
 import polars as pl
 
 from ._arrays import finite_series, integer, positive, real
-from .arc import ArcResult
-from .dynamics import DynamicsResult, config_text, line_geometry
+from . import _core
+from .arc import DEFAULT_MIN_ARC_S, ArcResult, combine_arcs, run_arcs
+from .dynamics import OUT_OF_REACH_GAP_M, DynamicsResult, config_text, line_geometry
 from .errors import ParameterError, ShapeError
 from .spark import SparkRateResult
 
 #: Most bins of a line map.
 MAX_BINS = 10_000_000
 
-#: The gap given to a contact wire out of the head's reach (no arc can burn or restrike there), m.
-OUT_OF_REACH_GAP_M = 1.0
 
 #: Survey deviations of the contact-wire height at least this large (m) are marked as faults
 #: (an assumed inspection threshold, not a standard's: a parameter of :func:`line_features`).
@@ -47,11 +46,28 @@ class LineMap:
         ``survey``), ``label``.
     repetitions : int
         Monte Carlo repetitions of the spark (and arc) run.
+    series : polars.DataFrame or None
+        Per step: ``time_s``, ``x_m``, ``force_n`` (the force summed over the contact points,
+        unfiltered), ``in_window`` (for :func:`pcspark.assessment`).
+    uplift : polars.DataFrame or None
+        ``support_x_m``, ``uplift_max_mm``: the largest uplift of each steady arm (None for a
+        record).
+    dt_s : float or None
+        The step of ``series``, s.
     """
 
     bins: pl.DataFrame
     features: pl.DataFrame
     repetitions: int
+    series: pl.DataFrame | None = None
+    uplift: pl.DataFrame | None = None
+    dt_s: float | None = None
+
+    def window_summary(self) -> dict:
+        """Over the bins in the evaluation window: ``steps``, ``eta`` (sparks over steps ×
+        repetitions) and, with arcs, ``arcs`` and ``arc_energy_j`` (per repetition) and
+        ``nq_pct``."""
+        return _sums(self.bins.filter(pl.col("in_window"))).row(0, named=True)
 
     def at(self, x_start_m: float, x_end_m: float) -> str:
         """The features within [x_start_m, x_end_m) (an overlap when the two meet), joined by
@@ -86,15 +102,20 @@ class LineMap:
         """Per kilometre of line (by the bins' start): ``km``, ``steps``, ``eta`` (sparks over
         steps × repetitions) and, with arcs, ``arcs`` and ``arc_energy_j`` (per repetition) and
         ``nq_pct``."""
-        b = self.bins.with_columns(km=(pl.col("x_start_m") // 1000.0).cast(pl.Int64))
-        sums = [pl.col("steps").sum(), (pl.col("eta") * pl.col("steps")).sum().alias("_sparks")]
-        if "arcs" in b.columns:
-            sums += [pl.col("arcs").sum(), pl.col("arc_energy_j").sum(), (pl.col("nq_pct") * pl.col("steps")).sum().alias("_nq")]
-        out = b.group_by("km", maintain_order=True).agg(sums)
-        out = out.with_columns(eta=pl.col("_sparks") / pl.col("steps").clip(lower_bound=1)).drop("_sparks")
-        if "arcs" in b.columns:
-            out = out.with_columns(nq_pct=pl.col("_nq") / pl.col("steps").clip(lower_bound=1)).drop("_nq")
-        return out
+        return _sums(self.bins.with_columns(km=(pl.col("x_start_m") // 1000.0).cast(pl.Int64)), "km")
+
+
+def _sums(b: pl.DataFrame, by: str | None = None) -> pl.DataFrame:
+    """Bins summed (per ``by``, or all together): steps, η over them and, with arcs, arcs,
+    arc energy and NQ (burning time over the time in them)."""
+    sums = [pl.col("steps").sum(), (pl.col("eta") * pl.col("steps")).sum().alias("_sparks")]
+    if "arcs" in b.columns:
+        sums += [pl.col("arcs").sum(), pl.col("arc_energy_j").sum(), (pl.col("nq_pct") * pl.col("steps")).sum().alias("_nq")]
+    out = b.group_by(by, maintain_order=True).agg(sums) if by else b.select(sums)
+    out = out.with_columns(eta=pl.col("_sparks") / pl.col("steps").clip(lower_bound=1)).drop("_sparks")
+    if "arcs" in b.columns:
+        out = out.with_columns(nq_pct=pl.col("_nq") / pl.col("steps").clip(lower_bound=1)).drop("_nq")
+    return out
 
 
 def line_features(config, overrides=None, *, survey_fault_m: float = SURVEY_FAULT_M, result: DynamicsResult | None = None) -> pl.DataFrame:
@@ -193,15 +214,46 @@ class ContactPoints:
     current_a: np.ndarray
     active: np.ndarray
 
+    @property
+    def steps(self) -> int:
+        """Steps of the series."""
+        return self.sparks[0].steps
+
+    @property
+    def repetitions(self) -> int:
+        """Monte Carlo repetitions."""
+        return self.sparks[0].repetitions
+
     def spark_counts(self) -> np.ndarray:
         """Sparks per step summed over the repetitions and the contact points."""
         return sum(s.spark_counts() * a for s, a in zip(self.sparks, self.active))
+
+    def sparks_per_repetition(self) -> np.ndarray:
+        """Sparks of each repetition summed over the contact points. A point's inactive steps
+        (no force, not the contact loss's point) spark in every repetition (F ≤ 0 is a contact
+        loss to the kernel), so they are taken off its count."""
+        return sum(s.sparks - np.uint64(np.count_nonzero(~a)) for s, a in zip(self.sparks, self.active))
 
     @property
     def eta(self) -> float:
         """Spark events per step, summed over the contact points (a step where two points spark
         counts twice)."""
-        return float(self.spark_counts().sum() / (self.sparks[0].steps * self.sparks[0].repetitions))
+        return float(self.sparks_per_repetition().sum() / (self.steps * self.repetitions))
+
+    @property
+    def expected_eta(self) -> float:
+        """The exact expectation of :attr:`eta` (the points' expectations, less their inactive
+        steps)."""
+        return float(sum(s.expected_eta - np.count_nonzero(~a) / s.steps for s, a in zip(self.sparks, self.active)))
+
+    def eta_ci(self, level: float = 0.95) -> tuple[float, float]:
+        """Confidence interval of :attr:`eta` over the repetitions (as :func:`pcspark.spark_rate`)."""
+        return tuple(_core.eta_interval(np.ascontiguousarray(self.sparks_per_repetition(), dtype=np.uint64), self.steps, real("level", level)))
+
+    def arcs_together(self) -> ArcResult | None:
+        """The arcs of every point together (:func:`pcspark.arc.combine_arcs`); None without
+        arcs."""
+        return None if self.arcs is None else combine_arcs(self.arcs)
 
 
 def contact_points(
@@ -211,6 +263,7 @@ def contact_points(
     pantograph: int = 0,
     arcs: bool = True,
     speed_kmh: float,
+    window_only: bool = False,
     **spark_kwargs,
 ) -> ContactPoints:
     """Run the spark (and arc) model per contact point of one pantograph: through an overlap the
@@ -222,13 +275,16 @@ def contact_points(
     dynamics : DynamicsResult
         The run (a line of one wire gives one point, the run's summed force).
     current_a : float or array_like
-        Pantograph current, A (scalar or one per step of the run).
+        Pantograph current, A (scalar or one per step of the run, or of the evaluation window
+        with ``window_only``).
     pantograph : int, default 0
         Which pantograph.
     arcs : bool, default True
         Also run the arc model per point (with that wire's gap; +inf out of reach).
     speed_kmh : float
         Train speed, km/h (for the arc model).
+    window_only : bool, default False
+        Only the steps in the evaluation window (``in_window``), as the EN 50318 statistics.
     **spark_kwargs
         As :func:`pcspark.spark_rate` (material, repetitions, seed, ...).
 
@@ -238,30 +294,63 @@ def contact_points(
         While no point touches (a contact loss), the whole current is given to the wire nearest
         the head, where the arc burns.
     """
+    pantograph = integer("pantograph", pantograph, 0, len(dynamics.stats) - 1)
+    total = dynamics.contact_total.filter(pl.col("pantograph") == pantograph)
+    keep = total["in_window"].to_numpy() if window_only else np.ones(total.height, dtype=bool)
+    forces = dynamics.wire_forces(pantograph)[:, keep]
+    gaps = dynamics.wire_gaps(pantograph)[:, keep]
+    total = total.filter(pl.Series(keep))
+    return points_of_series(
+        forces, gaps, total["x_m"].to_numpy(), _current(current_a, forces.shape[1]), dt_s=float(dynamics.info["dt_s"]),
+        speed_kmh=speed_kmh, start_s=float(total["time_s"][0]) if total.height else 0.0, arcs=arcs, **spark_kwargs,
+    )
+
+
+def points_of_series(
+    forces_n: np.ndarray,
+    gaps_m: np.ndarray | None,
+    x_m: np.ndarray,
+    current_a: np.ndarray,
+    *,
+    dt_s: float,
+    speed_kmh: float,
+    start_s: float = 0.0,
+    arcs: bool = True,
+    arc_current_a: np.ndarray | None = None,
+    arc_model=None,
+    min_arc_s: float = DEFAULT_MIN_ARC_S,
+    **spark_kwargs,
+) -> ContactPoints:
+    """The spark (and arc) model per contact point of series: ``forces_n`` and ``gaps_m`` of
+    shape (points, steps) (N, m; ``gaps_m`` None: the contact is F > 0), ``x_m`` and
+    ``current_a`` (A) per step; ``arc_current_a`` the arc model's current where it differs from
+    the kernel's (the RMS envelope of an instantaneous series). See :func:`contact_points`."""
     from .spark import spark_rate, split_current
 
-    pantograph = integer("pantograph", pantograph, 0, len(dynamics.stats) - 1)
     speed_kmh = positive("speed_kmh", speed_kmh, "km/h")
-    forces = dynamics.wire_forces(pantograph)
-    current_a = _current(current_a, forces.shape[1])
-    probe = spark_rate(forces[:, :1].sum(axis=0), np.ones(1), **{**spark_kwargs, "repetitions": 1})
+    if forces_n.shape[1] == 0:
+        raise ParameterError("the series has no steps: allowed at least one step (an evaluation window the run does not reach?)")
+    probe = spark_rate(forces_n[:, :1].sum(axis=0), np.ones(1), **{**spark_kwargs, "repetitions": 1})
     p = probe.parameters
-    shares = split_current(forces, current_a, p["hardness_pa"], p["rho_strip_ohm_m"], p["rho_wire_ohm_m"], n_spots=p["spots"].mean, mu=p["mu"])
-    gaps = _wire_gaps(dynamics, pantograph, forces.shape)
+    fraction = split_current(forces_n, 1.0, p["hardness_pa"], p["rho_strip_ohm_m"], p["rho_wire_ohm_m"], n_spots=p["spots"].mean, mu=p["mu"])
+    active = forces_n > 0.0
+    lost = np.flatnonzero(~active.any(axis=0))
     # While no point touches, the current is the arc's: on the wire nearest the head.
-    lost = ~(forces > 0.0).any(axis=0)
-    nearest = np.argmin(gaps, axis=0)
-    shares[nearest[lost], np.flatnonzero(lost)] = current_a[lost]
-    active = forces > 0.0
-    active[nearest[lost], np.flatnonzero(lost)] = True
-    total = dynamics.contact_total.filter(pl.col("pantograph") == pantograph)
+    nearest = np.argmin(gaps_m, axis=0)[lost] if gaps_m is not None else np.zeros(lost.size, dtype=np.int64)
+    fraction[nearest, lost] = 1.0
+    active[nearest, lost] = True
+    arc_current_a = current_a if arc_current_a is None else arc_current_a
     sparks, arc_runs = [], [] if arcs else None
-    for w in range(forces.shape[0]):
-        r = spark_rate(forces[w], shares[w], **spark_kwargs)
+    for w in range(forces_n.shape[0]):
+        r = spark_rate(forces_n[w], fraction[w] * current_a, **spark_kwargs)
         sparks.append(r)
         if arcs:
-            arc_runs.append(r.arcs(dt_s=float(dynamics.info["dt_s"]), speed_kmh=speed_kmh, gap_m=gaps[w], position_m=total["x_m"].to_numpy()))
-    return ContactPoints(sparks, arc_runs, shares, active)
+            arc_runs.append(run_arcs(
+                r._model, forces_n[w], fraction[w] * arc_current_a, dt_s=dt_s, speed_kmh=speed_kmh,
+                gap_m=None if gaps_m is None else gaps_m[w], position_m=x_m, start_s=start_s, model=arc_model,
+                repetitions=r.repetitions, seed=r.seed, first_repetition=r.first_repetition, min_arc_s=min_arc_s,
+            ))
+    return ContactPoints(sparks, arc_runs, fraction * current_a, active)
 
 
 def _current(current_a, steps: int) -> np.ndarray:
@@ -276,15 +365,6 @@ def _current(current_a, steps: int) -> np.ndarray:
         k = int(np.flatnonzero(arr < 0.0)[0])
         raise ParameterError(f"current_a[{k}] = {arr[k]} A is out of range: allowed [0, inf) A")
     return arr
-
-
-def _wire_gaps(dynamics: DynamicsResult, pantograph: int, shape: tuple[int, int]) -> np.ndarray:
-    """Head-to-wire gap of every wire at every step, m (a large gap where out of reach)."""
-    c = dynamics.contact.filter(pl.col("pantograph") == pantograph)
-    out = np.full(shape, OUT_OF_REACH_GAP_M)
-    index = np.searchsorted(dynamics.steps["time_s"].to_numpy(), c["time_s"].to_numpy())
-    out[c["wire"].to_numpy(), index] = c["gap_m"].to_numpy()
-    return out
 
 
 def line_map(
@@ -319,15 +399,62 @@ def line_map(
     Returns
     -------
     LineMap
+        With the run's force per step and the steady arms' uplift, for :func:`pcspark.assessment`.
+    """
+    if not isinstance(dynamics, DynamicsResult):
+        raise ShapeError(f"dynamics must be a pcspark.DynamicsResult (pcspark.simulate), got {type(dynamics).__name__}")
+    pantograph = integer("pantograph", pantograph, 0, len(dynamics.stats) - 1)
+    points = _as_points(spark, arcs)
+    total = dynamics.contact_total.filter(pl.col("pantograph") == pantograph)
+    if points.steps > total.height:
+        raise ShapeError(f"spark has {points.steps} steps but the run records {total.height} for pantograph {pantograph}")
+    series = total.head(points.steps).select("time_s", "x_m", "force_n", "in_window")
+    uplift = dynamics.supports.group_by("support_x_m", maintain_order=True).agg(uplift_max_mm=1e3 * pl.col("uplift_m").max())
+    return map_of_series(series, points, dt_s=float(dynamics.info["dt_s"]), bin_m=bin_m, features=features, uplift=uplift, window_m=tuple(dynamics.info["window_m"]))
+
+
+def _as_points(spark, arcs) -> ContactPoints:
+    """``spark`` (and ``arcs``) as contact points (one point: a run on the summed force)."""
+    if isinstance(spark, ContactPoints):
+        return spark
+    if not isinstance(spark, SparkRateResult):
+        raise ShapeError(f"spark must be a pcspark.SparkRateResult or ContactPoints, got {type(spark).__name__}")
+    if arcs is not None and not isinstance(arcs, ArcResult):
+        raise ShapeError(f"arcs must be a pcspark.ArcResult or None, got {type(arcs).__name__}")
+    return ContactPoints([spark], None if arcs is None else [arcs], np.empty(0), np.ones((1, spark.steps), dtype=bool))
+
+
+def map_of_series(
+    series: pl.DataFrame,
+    points: ContactPoints,
+    *,
+    dt_s: float,
+    bin_m: float = 5.0,
+    features: pl.DataFrame | None = None,
+    uplift: pl.DataFrame | None = None,
+    window_m: tuple[float, float] | None = None,
+) -> LineMap:
+    """The line map of a series (a run's window, a whole run or an inspection record).
+
+    Parameters
+    ----------
+    series : polars.DataFrame
+        Per step of ``points``: ``time_s``, ``x_m`` (m), ``force_n`` (the force summed over the
+        contact points, N), ``in_window``.
+    points : ContactPoints
+        The spark and arc models per contact point over these steps.
+    dt_s : float
+        The step, s.
+    bin_m, features
+        As :func:`line_map`.
+    uplift : polars.DataFrame, optional
+        ``support_x_m``, ``uplift_max_mm``: the largest uplift of each steady arm.
+    window_m : tuple of float, optional
+        The evaluation window, m: a bin is ``in_window`` when it lies inside it (None: every
+        bin, as for a record).
     """
     bin_m = positive("bin_m", bin_m, "m")
-    pantograph = integer("pantograph", pantograph, 0, len(dynamics.stats) - 1)
-    points = spark if isinstance(spark, ContactPoints) else ContactPoints([spark], None if arcs is None else [arcs], np.empty(0), np.ones((1, spark.steps), dtype=bool))
-    spark = points.sparks[0]
-    x = dynamics.contact_total.filter(pl.col("pantograph") == pantograph)["x_m"].to_numpy()
-    if spark.steps > x.size:
-        raise ShapeError(f"spark has {spark.steps} steps but the run records {x.size} for pantograph {pantograph}")
-    x = finite_series("x_m", x[: spark.steps], "m")
+    x = finite_series("x_m", series["x_m"].to_numpy(), "m")
     extent = float(x.max() - x.min())
     if extent / bin_m > MAX_BINS:
         raise ParameterError(f"bin_m = {bin_m} m is out of range: allowed [{extent / MAX_BINS:.3g}, inf) m for the run's {extent:.0f} m ({MAX_BINS} bins at most)")
@@ -335,23 +462,22 @@ def line_map(
     index = np.floor(x / bin_m).astype(np.int64) - first
     n_bins = int(index.max()) + 1
     steps = np.bincount(index, minlength=n_bins)
-    counts = points.spark_counts()
-    sparks = np.bincount(index, weights=counts, minlength=n_bins)
-    reps = spark.repetitions
-    lo, hi = dynamics.info["window_m"]
+    sparks = np.bincount(index, weights=points.spark_counts(), minlength=n_bins)
+    reps = points.repetitions
     starts = (first + np.arange(n_bins)) * bin_m
     columns = {
         "x_start_m": starts,
         "x_end_m": starts + bin_m,
-        "in_window": (starts >= lo - 1e-9) & (starts + bin_m <= hi + 1e-9),
+        "in_window": np.full(n_bins, True) if window_m is None else (starts >= window_m[0] - 1e-9) & (starts + bin_m <= window_m[1] + 1e-9),
         "steps": steps,
         "eta": sparks / np.maximum(steps, 1) / reps,
         "eta_share": sparks / (x.size * reps),
     }
     if points.arcs is not None:
-        parts = [_arc_bins(a, first, bin_m, n_bins, steps, float(dynamics.info["dt_s"])) for a in points.arcs]
+        parts = [_arc_bins(a, first, bin_m, n_bins, steps, dt_s) for a in points.arcs]
         columns.update({k: sum(p[k] for p in parts) for k in parts[0]})
-    return LineMap(pl.DataFrame(columns), features if features is not None else pl.DataFrame(schema=_FEATURE_SCHEMA), reps)
+    features = features if features is not None else pl.DataFrame(schema=_FEATURE_SCHEMA)
+    return LineMap(pl.DataFrame(columns), features, reps, series.select("time_s", "x_m", "force_n", "in_window"), uplift, float(dt_s))
 
 
 def _arc_bins(arcs: ArcResult, first: int, bin_m: float, n_bins: int, steps: np.ndarray, dt_s: float) -> dict:
@@ -367,4 +493,4 @@ def _arc_bins(arcs: ArcResult, first: int, bin_m: float, n_bins: int, steps: np.
     }
 
 
-__all__ = ["OUT_OF_REACH_GAP_M", "SURVEY_FAULT_M", "ContactPoints", "LineMap", "contact_points", "line_features", "line_map"]
+__all__ = ["OUT_OF_REACH_GAP_M", "SURVEY_FAULT_M", "ContactPoints", "LineMap", "contact_points", "line_features", "line_map", "map_of_series", "points_of_series"]

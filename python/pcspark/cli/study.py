@@ -83,7 +83,8 @@ def _study_plots(table: pl.DataFrame, cases: list[dict], out: Path) -> list[Path
 @click.option("--plot", is_flag=True, help="Write η against each varied parameter and the location map to DIR.")
 @click.option("--retry-failed", is_flag=True, help="Run again the cases stored as failed.")
 @click.option("--arcs", is_flag=True, help="Write every case's arc events to DIR/arcs.parquet.")
-def study_cmd(study_file, out, workers, scheduler, as_json, plot, retry_failed, arcs):
+@click.option("--line-map", "line_maps", is_flag=True, help="Write every case's line map (its evaluation window) to DIR/line_maps/<case key>.parquet.")
+def study_cmd(study_file, out, workers, scheduler, as_json, plot, retry_failed, arcs, line_maps):
     """Run (or resume) a study: dynamics + current + spark rate for every case of STUDY_FILE."""
     from ..study.run import make_study, run_study
 
@@ -92,7 +93,7 @@ def study_cmd(study_file, out, workers, scheduler, as_json, plot, retry_failed, 
     client = _client(scheduler)
     try:
         table = run_study(study_file, out=out, workers=workers, client=client, progress=bars[1], dynamics_progress=bars[0], retry_failed=retry_failed,
-                          arcs=arcs)
+                          arcs=arcs, line_maps=line_maps)
     finally:
         for bar in bars:
             bar.close()

@@ -37,6 +37,7 @@ import polars as pl
 from ..dynamics import LineGeometry, config_text, line_geometry, simulate_many
 from ..errors import ConfigError
 from ..arc import ArcModel, ArcResult, run_arcs
+from ..linemap import ContactPoints, map_of_series, points_of_series
 from ..spark import SpotCounts, spark_rate
 from .schema import CASE_KEYS, validate_case, with_defaults
 from .store import case_key
@@ -116,21 +117,42 @@ class ForceRecord:
     stats: list[dict]
     info: dict
 
+    @property
+    def wires(self) -> int:
+        """Contact wires of the line (tension sections)."""
+        return int(self.info["wires"])
+
     def window(self, pantograph: int) -> pl.DataFrame:
         """time_s, x_m, force_n, gap_m of one pantograph inside the evaluation window
-        (unfiltered)."""
+        (unfiltered) and, on a line of several wires, each wire's ``force_n_wire{w}`` and
+        ``gap_m_wire{w}``."""
         lo, hi = self.info["window_m"]
         c = self.contact.filter(pl.col("pantograph") == pantograph)
-        return c.filter((pl.col("x_m") >= lo) & (pl.col("x_m") < hi)).select("time_s", "x_m", "force_n", "gap_m")
+        wires = [f"{name}_wire{w}" for w in range(self.wires) if self.wires > 1 for name in ("force_n", "gap_m")]
+        return c.filter((pl.col("x_m") >= lo) & (pl.col("x_m") < hi)).select("time_s", "x_m", "force_n", "gap_m", *wires)
+
+    def wire_series(self, window: pl.DataFrame) -> tuple[np.ndarray, np.ndarray]:
+        """Forces (N) and gaps (m) of every wire in a :meth:`window`, shape (wires, steps)."""
+        return tuple(np.stack([window[f"{name}_wire{w}"].to_numpy() for w in range(self.wires)]) for name in ("force_n", "gap_m"))
 
 
-#: Columns of the contact record a dynamics cache file holds.
+#: Columns of the contact record a dynamics cache file holds (and per wire on a line of
+#: several, ``force_n_wire{w}``, ``gap_m_wire{w}``).
 _RECORD_COLUMNS = ("time_s", "pantograph", "x_m", "force_n", "gap_m")
 
 
 def _record(r) -> ForceRecord:
     info = {k: (list(v) if isinstance(v, tuple) else v) for k, v in r.info.items()}
-    return ForceRecord(r.contact_total.select(_RECORD_COLUMNS), r.stats, info)
+    contact = r.contact_total.select(_RECORD_COLUMNS)
+    wires = int(r.contact["wire"].max()) + 1
+    info["wires"] = wires
+    if wires > 1:
+        per = [(r.wire_forces(p), r.wire_gaps(p)) for p in range(len(r.stats))]
+        contact = contact.with_columns(
+            pl.Series(f"{name}_wire{w}", np.concatenate([series[k][w] for series in per]))
+            for w in range(wires) for k, name in enumerate(("force_n", "gap_m"))
+        )
+    return ForceRecord(contact, r.stats, info)
 
 
 def _run_dynamics(cases: list[dict]) -> list[ForceRecord]:
@@ -155,8 +177,8 @@ def _read_cached(cache_dir: Path, key: str) -> ForceRecord | None:
     parquet, meta = _cache_files(cache_dir, key)
     if parquet.exists() and meta.exists():
         contact = pl.read_parquet(parquet)
-        if set(_RECORD_COLUMNS) <= set(contact.columns):  # a cache file of an older record is rerun
-            m = json.loads(meta.read_text())
+        m = json.loads(meta.read_text())
+        if set(_RECORD_COLUMNS) <= set(contact.columns) and "wires" in m["info"]:  # an older record is rerun
             return ForceRecord(contact, m["stats"], m["info"])
     return None
 
@@ -335,15 +357,34 @@ def _arc_model(case: dict) -> ArcModel:
         raise ConfigError(f"arc: {exc}") from None
 
 
-def _write_events(arcs: ArcResult, case: dict, arcs_dir: Path) -> None:
-    """The case's arc events as ``arcs_dir/<case key>.parquet``, written atomically."""
-    arcs_dir.mkdir(parents=True, exist_ok=True)
-    path = arcs_dir / f"{case_key(case)}.parquet"
-    arcs.events.write_parquet(path.with_suffix(f".tmp{os.getpid()}"))
+def _write_case_table(table: pl.DataFrame, case: dict, directory: Path) -> None:
+    """A table of the case as ``directory/<case key>.parquet``, written atomically."""
+    directory.mkdir(parents=True, exist_ok=True)
+    path = directory / f"{case_key(case)}.parquet"
+    table.write_parquet(path.with_suffix(f".tmp{os.getpid()}"))
     os.replace(path.with_suffix(f".tmp{os.getpid()}"), path)
 
 
-def run_case(case: dict, cache_dir: str | Path | None = None, arcs_dir: str | Path | None = None) -> dict:
+def _write_events(arcs: ArcResult, case: dict, arcs_dir: Path) -> None:
+    """The case's arc events as ``arcs_dir/<case key>.parquet``."""
+    _write_case_table(arcs.events, case, arcs_dir)
+
+
+def _write_line_map(m, case: dict, line_maps_dir: Path) -> None:
+    """The case's line-map bins as ``line_maps_dir/<case key>.parquet``."""
+    _write_case_table(m.bins, case, line_maps_dir)
+
+
+def window_frame(window: pl.DataFrame, idx: np.ndarray | None) -> pl.DataFrame:
+    """The series of a line map of the steps the kernel saw (``idx``: the window's steps cycled
+    to the current's length): ``time_s``, ``x_m``, ``force_n``, ``in_window``."""
+    w = window.select("time_s", "x_m", "force_n") if idx is None else window.select("time_s", "x_m", "force_n")[idx]
+    return w.with_columns(in_window=pl.lit(True))
+
+
+def run_case(
+    case: dict, cache_dir: str | Path | None = None, arcs_dir: str | Path | None = None, line_maps_dir: str | Path | None = None
+) -> dict:
     """Run one case of the chain: dynamics → F(k), x(k); current I(k); spark kernel; arc model.
 
     Parameters
@@ -355,6 +396,10 @@ def run_case(case: dict, cache_dir: str | Path | None = None, arcs_dir: str | Pa
         (default: no cache).
     arcs_dir : str or pathlib.Path, optional
         Directory for the case's arc events, one parquet file per case key (default: none).
+    line_maps_dir : str or pathlib.Path, optional
+        Directory for the case's line map over its evaluation window
+        (:func:`pcspark.linemap.map_of_series`, bins of ``line_map_bin_m``; they sum to its
+        η), one parquet file per case key (default: none).
 
     Returns
     -------
@@ -378,22 +423,36 @@ def run_case(case: dict, cache_dir: str | Path | None = None, arcs_dir: str | Pa
     force_w, x_w, gap_w = (window[c].to_numpy() for c in ("force_n", "x_m", "gap_m"))
     idx, current = current_series(full, dt, force_w.size)
     force, x, gap = (force_w, x_w, gap_w) if idx is None else (force_w[idx], x_w[idx], gap_w[idx])
+    arc_current = _arc_current(full, dt, force_w.size, current)
+    arc_options = {"model": _arc_model(full), "min_arc_s": float(full["min_arc_s"])}
+    spark_options = {"repetitions": full["repetitions"], "seed": full["seed"], **_spark_kwargs(full)}
     if full["force_std_n"] is not None:
         # The rescaled force decides contact and loss alone: the gap belongs to the force as run.
         force, gap = rescale_force(force, float(full["force_std_n"])), None
-    r = spark_rate(force, current, repetitions=full["repetitions"], seed=full["seed"], **_spark_kwargs(full))
-    sparks = r.spark_counts()
-    arcs = run_arcs(
-        r._model, force, _arc_current(full, dt, force_w.size, current), dt_s=dt, speed_kmh=float(full["speed_kmh"]),
-        gap_m=gap, position_m=x, start_s=float(window["time_s"][0]), model=_arc_model(full),
-        repetitions=r.repetitions, seed=r.seed, first_repetition=r.first_repetition, min_arc_s=float(full["min_arc_s"]),
-    )
+    if record.wires > 1 and full["force_std_n"] is None:
+        forces, gaps = (w if idx is None else w[:, idx] for w in record.wire_series(window))
+        points = points_of_series(
+            forces, gaps, x, current, dt_s=dt, speed_kmh=float(full["speed_kmh"]), start_s=float(window["time_s"][0]),
+            arc_current_a=arc_current, arc_model=arc_options["model"], min_arc_s=arc_options["min_arc_s"], **spark_options,
+        )
+    else:
+        r = spark_rate(force, current, **spark_options)
+        arcs = run_arcs(
+            r._model, force, arc_current, dt_s=dt, speed_kmh=float(full["speed_kmh"]), gap_m=gap, position_m=x,
+            start_s=float(window["time_s"][0]), repetitions=r.repetitions, seed=r.seed, first_repetition=r.first_repetition, **arc_options,
+        )
+        points = ContactPoints([r], [arcs], current[None, :], np.ones((1, r.steps), dtype=bool))
+    arcs = points.arcs_together()
     if arcs_dir is not None:
         _write_events(arcs, case, Path(arcs_dir))
+    if line_maps_dir is not None:
+        _write_line_map(map_of_series(window_frame(window, idx), points, dt_s=dt, bin_m=float(full["line_map_bin_m"])), case, Path(line_maps_dir))
+    sparks = points.spark_counts()
     line = case_line(full)
     bins = int(full["location_bins"])
-    loc = location_map(x, sparks, r.repetitions, line, bins)
+    loc = location_map(x, sparks, points.repetitions, line, bins)
     stats = record.stats[p]
+    eta_ci = points.eta_ci()
     a = arcs.summary
     nq = float(a["nq_pct"])
     return {
@@ -404,13 +463,14 @@ def run_case(case: dict, cache_dir: str | Path | None = None, arcs_dir: str | Pa
         "max_n": stats["max_n"],
         "contact_loss_pct": stats["contact_loss_pct"],
         "mean_current_a": float(current.mean()),
-        "hardness_mpa": r.parameters["hardness_pa"] / 1e6,
-        "steps": r.steps,
-        "kernel_contact_loss_pct": 100.0 * r.contact_loss_fraction,
-        "eta": r.eta,
-        "eta_ci_low": r.eta_ci[0],
-        "eta_ci_high": r.eta_ci[1],
-        "expected_eta": r.expected_eta,
+        "hardness_mpa": points.sparks[0].parameters["hardness_pa"] / 1e6,
+        "steps": points.steps,
+        "kernel_contact_loss_pct": 100.0 * float(np.mean(force <= 0.0)),
+        "contact_points": record.wires if record.wires > 1 and full["force_std_n"] is None else 1,
+        "eta": points.eta,
+        "eta_ci_low": eta_ci[0],
+        "eta_ci_high": eta_ci[1],
+        "expected_eta": points.expected_eta,
         **{k: float(a[k]) for k in ARC_COLUMNS},
         "nq_limit_pct": NQ_LIMIT_AC_PCT,
         "nq_verdict": "pass" if nq <= NQ_LIMIT_AC_PCT else "fail",

@@ -69,14 +69,15 @@ def dynamics_batch_size(runs: int, workers: int | None) -> int:
     return max(1, min(MAX_DYNAMICS_BATCH, math.ceil(runs / (2 * workers))))
 
 
-def make_study(source, out: str | Path, *, arcs: bool = False) -> Study:
+def make_study(source, out: str | Path, *, arcs: bool = False, line_maps: bool = False) -> Study:
     """The :class:`Study` of a study file in ``out`` (store ``study.jsonl``, dynamics cache
     ``dynamics_cache/``, a sampling plan ``plan.json``; with ``arcs`` each case's arc events in
-    ``arcs/``)."""
+    ``arcs/``, with ``line_maps`` each case's line map in ``line_maps/``)."""
     out = Path(out)
     cases, _ = load_study(source, plan_dir=out)
     arcs_dir = str(out / "arcs") if arcs else None
-    runner = functools.partial(run_case, cache_dir=str(out / "dynamics_cache"), arcs_dir=arcs_dir)
+    line_maps_dir = str(out / "line_maps") if line_maps else None
+    runner = functools.partial(run_case, cache_dir=str(out / "dynamics_cache"), arcs_dir=arcs_dir, line_maps_dir=line_maps_dir)
     return Study(cases, runner, out / "study.jsonl")
 
 
@@ -104,6 +105,7 @@ def run_study(
     dynamics_progress: Callable[[int, int], None] | None = None,
     retry_failed: bool = False,
     arcs: bool = False,
+    line_maps: bool = False,
 ) -> pl.DataFrame:
     """Run (or resume) a study given as a TOML path or a mapping; returns the polars table (one
     row per case: its parameters then the results) and writes ``out/results.parquet``.
@@ -115,11 +117,14 @@ def run_study(
     together and share one factorisation (:func:`pcspark.simulate_many`; as many batches as
     keep every worker busy), and each case as soon as its dynamics run is in the cache. With ``arcs``
     the arc events of every case go to ``out/arcs.parquet`` (case, repetition, start_s, x_m,
-    duration_ms, energy_j, peak_voltage_v, kind, reignitions).
+    duration_ms, energy_j, peak_voltage_v, kind, reignitions). With ``line_maps`` each case's line
+    map over its evaluation window goes to ``out/line_maps/<case key>.parquet`` as the case runs
+    (the bins of :func:`pcspark.linemap.map_of_series`; their ``eta_share`` sums to the case's η;
+    a case finished before without ``line_maps`` keeps no map).
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    study = make_study(source, out, arcs=arcs)
+    study = make_study(source, out, arcs=arcs, line_maps=line_maps)
     dynamics = dynamics_study(study.pending(), out)
     slots = sum(client.nthreads().values()) if client is not None else workers
     batches = {

@@ -74,6 +74,7 @@ CASE_KEYS: dict[str, Key] = {
     "repetitions": Key((int,), 20, False, "Monte Carlo repetitions"),
     "seed": Key((int,), 1, False, "random seed"),
     "location_bins": Key((int,), 60, False, "bins of the spark location map per span"),
+    "line_map_bin_m": Key(_NUMBER, 5.0, False, "bin width of the line map along the line (pcspark study --line-map), m"),
     "min_arc_s": Key(_NUMBER, 0.005, False, "shortest arc counted in NQ, s (EN 50317; see docs/reproduction.md)"),
     "arc": Key((dict,), None, False, "arc-model parameters: pcspark.ArcModel keywords (e.g. {step_s = 1e-5, voltage_model = 'static'})"),
 }
@@ -97,7 +98,7 @@ def _check_type(path: str, value, key: Key) -> None:
 
 
 def _check_range(path: str, name: str, value) -> None:
-    positive = ("speed_kmh", "irregularity_wavelength_m", "force_std_n", "repetitions", "location_bins")
+    positive = ("speed_kmh", "irregularity_wavelength_m", "force_std_n", "repetitions", "location_bins", "line_map_bin_m")
     non_negative = ("seed", "wind_seed", "pantograph", "min_arc_s", "hardness_pa", "rho_strip_ohm_m", "rho_wire_ohm_m", "boiling_k", "mu", "lorenz", "theta0_k", "spots_mean")
     if name in positive and not value > 0:
         raise ConfigError(f"{path} = {value!r}: allowed (0, inf)")
