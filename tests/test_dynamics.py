@@ -35,8 +35,8 @@ def test_examples_are_shipped():
 def test_simulate_returns_tidy_dataframes(quick_run):
     res, calls = quick_run
     c = res.contact_total
-    assert c.columns == ["time_s", "pantograph", "x_m", "force_n", "head_displacement_m", "gap_m"]
-    assert res.contact.columns == ["time_s", "pantograph", "wire", "x_m", "force_n", "head_displacement_m", "gap_m"]
+    assert c.columns == ["time_s", "pantograph", "x_m", "force_n", "head_displacement_m", "gap_m", "in_window"]
+    assert res.contact.columns == ["time_s", "pantograph", "wire", "x_m", "force_n", "head_displacement_m", "gap_m", "in_window"]
     assert c.schema["force_n"] == pl.Float64
     f = c["force_n"].to_numpy()
     assert np.all(np.isfinite(f)) and np.all(f >= 0.0)

@@ -39,7 +39,7 @@ def test_equal_spans_written_out_run_exactly_as_the_plain_catenary():
 
 def test_a_single_wire_has_one_contact_row_per_step_and_its_total_is_the_same():
     r = pcspark.simulate("en50318_2018", 300.0, overrides=SHORT)
-    assert r.contact.columns == ["time_s", "pantograph", "wire", "x_m", "force_n", "head_displacement_m", "gap_m"]
+    assert r.contact.columns == ["time_s", "pantograph", "wire", "x_m", "force_n", "head_displacement_m", "gap_m", "in_window"]
     assert (r.contact["wire"] == 0).all()
     assert r.contact.drop("wire").equals(r.contact_total)
     np.testing.assert_array_equal(r.wire_forces(0)[0], r.contact_total["force_n"].to_numpy())

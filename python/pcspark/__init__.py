@@ -9,12 +9,13 @@ from __future__ import annotations
 
 from . import _core
 from . import dynamics
+from .acceptance import AssessmentLimits, assessment
 from .arc import ArcModel, ArcResult
 from .dynamics import DynamicsResult, StaticResult, simulate, simulate_many, static_analysis
 from .errors import ConfigError, ParameterError, PcsparkError, ShapeError, SimulationError
 from .grid import GridRun, run_grid
 from .materials import WireMaterial, strip_materials, strip_resistivity, wire_material, wire_materials
-from .series import read_series
+from .series import read_record, read_series
 from .spark import (
     SparkRateResult,
     SpotCounts,
@@ -29,6 +30,9 @@ from .spark import (
 __version__ = _core.__version__
 
 __all__ = [
+    "AssessmentLimits",
+    "assessment",
+    "read_record",
     "ArcModel",
     "ArcResult",
     "ConfigError",

@@ -480,6 +480,75 @@ def map_of_series(
     return LineMap(pl.DataFrame(columns), features, reps, series.select("time_s", "x_m", "force_n", "in_window"), uplift, float(dt_s))
 
 
+def record_map(
+    record: pl.DataFrame,
+    current_a=None,
+    *,
+    speed_kmh: float | None = None,
+    bin_m: float = 5.0,
+    features: pl.DataFrame | None = None,
+    arcs: bool = True,
+    **spark_kwargs,
+) -> LineMap:
+    """The line map of an inspection record (:func:`pcspark.read_record`): the spark and arc
+    models on the measured force as one contact point, every step in the window.
+
+    Parameters
+    ----------
+    record : polars.DataFrame
+        ``time_s`` (uniform step), ``x_m``, ``force_n``; optional ``current_a``, ``speed_kmh``,
+        ``gap_m``.
+    current_a : float or array_like, optional
+        Pantograph current, A (scalar or one per row); default: the record's ``current_a``.
+    speed_kmh : float, optional
+        Train speed, km/h; default: the mean of the record's ``speed_kmh``.
+    bin_m, features
+        As :func:`line_map`.
+    arcs : bool, default True
+        Also run the arc model.
+    **spark_kwargs
+        As :func:`pcspark.spark_rate`.
+    """
+    if not isinstance(record, pl.DataFrame):
+        raise ShapeError(f"record must be a polars.DataFrame (pcspark.read_record), got {type(record).__name__}")
+    missing = [c for c in ("time_s", "x_m", "force_n") if c not in record.columns]
+    if missing:
+        raise ShapeError(f"record has no column {', '.join(missing)}: give time_s, x_m, force_n (pcspark.read_record)")
+    if current_a is None:
+        if "current_a" not in record.columns:
+            raise ParameterError("current_a is required: the record has no current_a column")
+        current_a = record["current_a"].to_numpy()
+    if speed_kmh is None:
+        if "speed_kmh" not in record.columns:
+            raise ParameterError("speed_kmh is required: the record has no speed_kmh column")
+        speed_kmh = float(record["speed_kmh"].mean())
+    t = finite_series("time_s", record["time_s"].to_numpy(), "s")
+    if t.size < 2:
+        raise ShapeError(f"record has {t.size} rows: allowed at least 2")
+    dt_s = float((t[-1] - t[0]) / (t.size - 1))
+    force = finite_series("force_n", record["force_n"].to_numpy(), "N")
+    gaps = finite_series("gap_m", record["gap_m"].to_numpy(), "m")[None, :] if "gap_m" in record.columns else None
+    x = record["x_m"].to_numpy()
+    points = points_of_series(force[None, :], gaps, x, _current(current_a, t.size), dt_s=dt_s, speed_kmh=speed_kmh, start_s=float(t[0]), arcs=arcs, **spark_kwargs)
+    series = record.select("time_s", "x_m", "force_n").with_columns(in_window=pl.lit(True))
+    return map_of_series(series, points, dt_s=dt_s, bin_m=bin_m, features=features)
+
+
+def run_record(dynamics: DynamicsResult, current_a=None, *, pantograph: int = 0, window_only: bool = True) -> pl.DataFrame:
+    """A run as an inspection record (:func:`pcspark.read_record`'s columns): ``time_s``, ``x_m``,
+    ``force_n`` (summed over the wires), ``gap_m`` and, with ``current_a`` (A, scalar or one per
+    step of the run), ``current_a``; with ``window_only`` the steps in the evaluation window."""
+    if not isinstance(dynamics, DynamicsResult):
+        raise ShapeError(f"dynamics must be a pcspark.DynamicsResult (pcspark.simulate), got {type(dynamics).__name__}")
+    pantograph = integer("pantograph", pantograph, 0, len(dynamics.stats) - 1)
+    c = dynamics.contact_total.filter(pl.col("pantograph") == pantograph)
+    if current_a is not None:
+        c = c.with_columns(current_a=pl.Series(_current(current_a, c.height)))
+    if window_only:
+        c = c.filter(pl.col("in_window"))
+    return c.select("time_s", "x_m", "force_n", "gap_m", *(["current_a"] if current_a is not None else []))
+
+
 def _arc_bins(arcs: ArcResult, first: int, bin_m: float, n_bins: int, steps: np.ndarray, dt_s: float) -> dict:
     """Arcs, energy and NQ per bin, each arc in the bin where it ignited."""
     e = arcs.events
@@ -493,4 +562,4 @@ def _arc_bins(arcs: ArcResult, first: int, bin_m: float, n_bins: int, steps: np.
     }
 
 
-__all__ = ["OUT_OF_REACH_GAP_M", "SURVEY_FAULT_M", "ContactPoints", "LineMap", "contact_points", "line_features", "line_map", "map_of_series", "points_of_series"]
+__all__ = ["OUT_OF_REACH_GAP_M", "SURVEY_FAULT_M", "ContactPoints", "LineMap", "contact_points", "line_features", "line_map", "map_of_series", "points_of_series", "record_map", "run_record"]

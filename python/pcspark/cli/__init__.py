@@ -31,5 +31,6 @@ from . import grid as _grid  # noqa: E402,F401  (registers its commands)
 from . import dynamics as _dynamics  # noqa: E402,F401  (registers its commands)
 from . import study as _study  # noqa: E402,F401  (registers its commands)
 from . import sensitivity as _sensitivity  # noqa: E402,F401  (registers its commands)
+from . import linemap as _linemap  # noqa: E402,F401  (registers its commands)
 
 __all__ = ["main"]

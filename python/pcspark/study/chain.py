@@ -244,23 +244,30 @@ def fit_lengths(n_force: int, n_current: int, fit: str) -> np.ndarray:
 def current_series(case: dict, dt_s: float, n_force: int) -> tuple[np.ndarray | None, np.ndarray]:
     """I(k) on the dynamics step for a defaults-filled case, and the force indices to pair it
     with (None: the force series as it is, for a constant current)."""
+    values = current_values(case, dt_s)
+    if np.ndim(values) == 0:
+        return None, np.full(n_force, values)
+    idx = fit_lengths(n_force, values.size, case["series_fit"])
+    return idx[0], values[idx[1]]
+
+
+def current_values(case: dict, dt_s: float) -> float | np.ndarray:
+    """The current of a defaults-filled case: a constant (A) for a number and ``grid:Tn``, the
+    series on the dynamics step for ``grid-series:Tn`` and a file (A)."""
     current = case["current"]
     if not isinstance(current, str):
-        return None, np.full(n_force, float(current))
+        return float(current)
     kind, _, state = current.partition(":")
     if kind == "grid":
-        return None, np.full(n_force, float(_state(_grid_run(case["grid_config"]), state)["mean_current_a"]))
+        return float(_state(_grid_run(case["grid_config"]), state)["mean_current_a"])
     if kind == "grid-series":
         run = _grid_run(case["grid_config"])
         row = _state(run, state)
         start = row["start_s"]
         end = min(start + row["duration_s"], float(run.series["time_s"][-1]))
         t = start + dt_s * np.arange(int(np.floor((end - start) / dt_s)) + 1)
-        values = run.current_at(np.minimum(t, end), "rms" if case["current_kind"] == "rms" else "abs")
-    else:
-        values = _file_current(current, dt_s)
-    idx = fit_lengths(n_force, values.size, case["series_fit"])
-    return idx[0], values[idx[1]]
+        return run.current_at(np.minimum(t, end), "rms" if case["current_kind"] == "rms" else "abs")
+    return _file_current(current, dt_s)
 
 
 def _file_current(path: str, dt_s: float) -> np.ndarray:
@@ -490,6 +497,7 @@ __all__ = [
     "case_line",
     "cached_dynamics_many",
     "current_series",
+    "current_values",
     "dynamics_key",
     "dynamics_overrides",
     "energy_map",
