@@ -185,9 +185,8 @@ def _map_measures(m: LineMap, steps: pl.DataFrame, bins: pl.DataFrame) -> _Measu
     if "nq_pct" in bins.columns and bins["steps"].sum() > 0:
         nq = float((bins["nq_pct"] * bins["steps"]).sum() / bins["steps"].sum())
     uplift = None
-    if m.uplift is not None:
-        x = steps["x_m"]
-        near = m.uplift.filter(pl.col("support_x_m").is_between(x.min(), x.max()))
+    if m.uplift is not None and bins.height:
+        near = m.uplift.filter(pl.col("support_x_m").is_between(bins["x_start_m"].min() - 1e-9, bins["x_end_m"].max() + 1e-9))
         uplift = float(near["uplift_max_mm"].max()) if near.height else None
     lost = 100.0 * float(np.mean(steps["force_n"].to_numpy() <= 0.0))
     return _Measures(float(f.mean()), float(f.std()), float(f.max()), lost, nq, uplift)

@@ -158,6 +158,8 @@ def _numeric(frame: pl.DataFrame, column: str, path) -> np.ndarray:
     """A numeric column as finite float64; text, booleans, nulls, NaN and inf are errors naming
     the column and the first offending row (1-based data row, header not counted)."""
     values = frame[column]
+    if values.dtype == pl.String and _first_non_numeric(values) is None:
+        values = values.cast(pl.Float64, strict=False)  # numbers read as text: "nan", "inf"
     if values.dtype == pl.Boolean or not values.dtype.is_numeric():
         bad = _first_non_numeric(values)
         raise ConfigError(
