@@ -38,6 +38,7 @@ nav:
       - Spark rate of a measured force: tutorials/spark_rate_of_a_force_series.ipynb
       - A chained study and its plots: tutorials/chained_study.ipynb
       - Sobol study on a cached force: tutorials/sobol_cached_force.ipynb
+      - Where does my line spark?: tutorials/where_does_my_line_spark.ipynb
   - Theory and modelling choices:
       - Spark model: model.md
       - Pantograph–catenary dynamics: dynamics.md
@@ -52,6 +53,7 @@ nav:
       - pcspark.dynamics: api/dynamics.md
       - pcspark.survey: api/survey.md
       - pcspark.linemap: api/linemap.md
+      - pcspark.acceptance: api/acceptance.md
       - pcspark.wind: api/wind.md
       - pcspark.grid: api/grid.md
       - pcspark.materials: api/materials.md
@@ -75,7 +77,8 @@ markdown_extensions:
 plugins:
   - search
   - mkdocs-jupyter:
-      execute: false
+      execute: true
+      allow_errors: false
       include_source: true
   - mkdocstrings:
       handlers:
