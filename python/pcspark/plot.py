@@ -397,12 +397,17 @@ def line_map_figure(line_map, *, label: str = ""):
     colours = np.where(b["in_window"].to_numpy(), "tab:blue", "lightgray")
     panels = [("eta", "local η")] + ([("arc_energy_j", "arc energy per repetition (J)")] if arcs else [])
     for ax, (column, y_label) in zip(axes[:, 0], panels):
-        ax.bar(x0 + width / 2, b[column].to_numpy(), width=width * 0.95, color=colours)
+        ax.bar(x0 + width / 2, b[column].to_numpy(), width=width * 0.95, color=colours, zorder=2)
         ax.set_ylabel(y_label)
         seen = set()
-        for x, kind in zip(line_map.features["x_m"], line_map.features["kind"]):
+        f = line_map.features
+        for x, x_end, kind in zip(f["x_m"], f["x_end_m"], f["kind"]):
             style = _FEATURE_STYLE.get(kind, {"color": "tab:purple", "ls": "--", "lw": 1.0})
-            ax.axvline(x, **style, label=None if kind in seen else kind)
+            label = None if kind in seen else kind
+            if x_end > x:  # an overlap: the stretch where two wires run side by side
+                ax.axvspan(x, x_end, color=style["color"], alpha=0.12, lw=0, label=label, zorder=0)
+            else:
+                ax.axvline(x, **style, label=label, zorder=3 if kind in ("defect", "survey") else 1)
             seen.add(kind)
     axes[0, 0].set_title(f"Sparks and arcs along the line {label}".strip())
     axes[0, 0].legend(fontsize=7, loc="upper right", ncol=3)
