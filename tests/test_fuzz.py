@@ -481,3 +481,34 @@ def test_line_map_and_contact_points_with_a_hostile_argument(data):
     r, spark = _line_run()
     fuzz_kwargs(lambda **k: line_map(r, spark, **k).bins, {"bin_m": 5.0, "pantograph": 0}, data)
     fuzz_kwargs(lambda **k: contact_points(r, repetitions=2, **k).eta, {"current_a": 300.0, "speed_kmh": 300.0, "pantograph": 0}, data)
+
+
+@FUZZ
+@given(st.data())
+def test_read_record(tmp_path_factory, data):
+    rows = data.draw(st.lists(st.tuples(_CELLS, _CELLS, _CELLS, _CELLS), max_size=6))
+    header = data.draw(st.sampled_from(["time_s,x_m,force_n,current_a", "time_s,x_m,force_n,contact_loss", "time_s,x_m,force_n,gap_m", "time_s,force_n,x,current_a", ""]))
+    path = tmp_path_factory.mktemp("r") / data.draw(st.sampled_from(["r.csv", "r.parquet"]))
+    path.write_text(header + "\n" + "\n".join(",".join(r) for r in rows) + "\n")
+    frame = check(lambda: pcspark.read_record(path), None)
+    if frame is not None:
+        assert frame.columns[:3] == ["time_s", "x_m", "force_n"]
+        steps = np.diff(frame["time_s"].to_numpy())
+        assert np.all(steps > 0) and np.all(steps <= 1.5 * np.median(steps))
+
+
+_RECORD = pl.DataFrame({"time_s": np.arange(200) * 5e-4, "x_m": np.arange(200) * 0.04, "force_n": _FORCE, "current_a": _CURRENT})
+
+
+@SLOW_FUZZ
+@given(st.data())
+def test_record_map_and_assessment_with_a_hostile_argument(data):
+    from pcspark.linemap import record_map
+
+    fuzz_kwargs(lambda **k: record_map(_RECORD, repetitions=2, **k).bins, {"current_a": 300.0, "speed_kmh": 300.0, "bin_m": 1.0}, data)
+    m = record_map(_RECORD, speed_kmh=300.0, repetitions=2)
+    # A criterion without a value or a limit holds null (not NaN): only the NaN and inf are faults.
+    known = lambda t: t.with_columns(pl.col(pl.Float64).fill_null(0.0))  # noqa: E731
+    fuzz_kwargs(lambda **k: known(pcspark.assessment(m, **k)), {"speed_kmh": 300.0, "per_km": False}, data)
+    limits = {"supply": "ac", "mean_force_n": (50.0, 150.0), "std_ratio": 0.3, "max_force_n": 300.0, "nq_pct": 0.2, "contact_loss_pct": 1.0, "uplift_mm": 100.0}
+    fuzz_kwargs(lambda **k: known(pcspark.assessment(m, speed_kmh=300.0, limits=pcspark.AssessmentLimits(**k))), limits, data)

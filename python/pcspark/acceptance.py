@@ -12,10 +12,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+import math
+
 import numpy as np
 import polars as pl
 
 from ._arrays import positive, real
+from .arc import SPEED_RANGE_KMH
 from .dynamics import DynamicsResult, low_pass
 from .errors import ParameterError, ShapeError
 from .linemap import LineMap
@@ -73,15 +76,17 @@ class AssessmentLimits:
 
     def checked(self, speed_kmh: float) -> AssessmentLimits:
         """The limits with the defaults for ``speed_kmh`` filled in, every value checked."""
-        if self.supply not in FM_CURVES:
+        if not isinstance(self.supply, str) or self.supply not in FM_CURVES:
             raise ParameterError(f"supply = {self.supply!r} is not one of {', '.join(FM_CURVES)}")
         a_hi, b_hi, a_lo, b_lo = FM_CURVES[self.supply]
         v2 = speed_kmh * speed_kmh
         fm = self.mean_force_n
         if fm is None:
             fm = (a_lo * v2 + b_lo if a_lo is not None else 0.0, a_hi * v2 + b_hi)
-        fm = (real("mean_force_n[0]", fm[0], "N"), real("mean_force_n[1]", fm[1], "N"))
-        if not 0.0 <= fm[0] <= fm[1]:
+        if isinstance(fm, (str, bytes, dict)) or not hasattr(fm, "__len__") or len(fm) != 2:
+            raise ShapeError(f"mean_force_n must be a pair (low, high) of forces in N, got {type(fm).__name__} {fm!r:.60}")
+        fm = (_non_negative("mean_force_n[0]", fm[0], "N"), _non_negative("mean_force_n[1]", fm[1], "N"))
+        if not fm[0] <= fm[1]:
             raise ParameterError(f"mean_force_n = {fm} N is out of range: allowed 0 <= low <= high N")
         optional = {
             "max_force_n": (self.max_force_n, 350.0 if speed_kmh > 200.0 else 300.0, "N"),
@@ -134,20 +139,38 @@ def assessment(source, *, speed_kmh: float | None = None, limits: AssessmentLimi
     limits = AssessmentLimits() if limits is None else limits
     if not isinstance(limits, AssessmentLimits):
         raise ShapeError(f"limits must be a pcspark.AssessmentLimits, got {type(limits).__name__}")
+    if not isinstance(per_km, bool):
+        raise ShapeError(f"per_km must be True or False, got {type(per_km).__name__} {per_km!r:.60}")
     if isinstance(source, DynamicsResult):
         if per_km:
             raise ParameterError("per_km = True needs a line map (pcspark.linemap.line_map of the run)")
-        speed = positive("speed_kmh", speed_kmh if speed_kmh is not None else 3.6 * source.info["speed_m_s"], "km/h")
-        nq = None if nq_pct is None else real("nq_pct", nq_pct, "%")
+        speed = _speed(speed_kmh if speed_kmh is not None else 3.6 * source.info["speed_m_s"])
+        nq = None if nq_pct is None else _non_negative("nq_pct", nq_pct, "%")
         return _table(_run_measures(source, nq), limits.checked(speed), _fm_source(limits))
     if isinstance(source, LineMap):
         if speed_kmh is None:
-            raise ParameterError("speed_kmh is required for a line map: allowed (0, inf) km/h")
+            raise ParameterError(f"speed_kmh is required for a line map: allowed [{SPEED_RANGE_KMH[0]:g}, {SPEED_RANGE_KMH[1]:g}] km/h")
+        if nq_pct is not None:
+            raise ParameterError(f"nq_pct = {nq_pct!r:.60} applies to a run: a line map holds its own NQ")
         if source.series is None:
             raise ShapeError("the line map holds no force series (build it with pcspark.linemap.line_map or record_map)")
-        checked = limits.checked(positive("speed_kmh", speed_kmh, "km/h"))
-        return _map_table(source, checked, per_km, _fm_source(limits))
+        return _map_table(source, limits.checked(_speed(speed_kmh)), per_km, _fm_source(limits))
     raise ShapeError(f"source must be a pcspark.DynamicsResult or pcspark.linemap.LineMap, got {type(source).__name__}")
+
+
+def _speed(speed_kmh) -> float:
+    """A train speed within the arc model's range, km/h."""
+    v = real("speed_kmh", speed_kmh, "km/h")
+    if not SPEED_RANGE_KMH[0] <= v <= SPEED_RANGE_KMH[1]:
+        raise ParameterError(f"speed_kmh = {v} km/h is out of range: allowed [{SPEED_RANGE_KMH[0]:g}, {SPEED_RANGE_KMH[1]:g}] km/h")
+    return v
+
+
+def _non_negative(name: str, value, unit: str) -> float:
+    v = real(name, value, unit)
+    if not (math.isfinite(v) and v >= 0.0):
+        raise ParameterError(f"{name} = {v} {unit} is out of range: allowed [0, inf) {unit}")
+    return v
 
 
 def _run_measures(run: DynamicsResult, nq_pct: float | None) -> _Measures:
