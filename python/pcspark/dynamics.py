@@ -18,7 +18,7 @@ import numpy as np
 import polars as pl
 
 from . import _core
-from ._arrays import real, series, text as _text
+from ._arrays import finite_series, real, series, text as _text
 from .errors import ConfigError, ParameterError, ShapeError
 from .survey import apply_survey
 from .wind import WindResult, wind_result
@@ -541,6 +541,10 @@ def static_analysis(config, *, positions_m=None, force_n: float = 100.0, overrid
     return StaticResult(profile, pl.DataFrame(raw["droppers"]), elasticity, raw["support_force_n"], dict(raw["info"]))
 
 
+#: Largest magnitude :func:`low_pass` filters (its transients overshoot the input).
+LOW_PASS_MAX = 1e300
+
+
 def low_pass(x, cutoff_hz: float, sample_hz: float) -> np.ndarray:
     """The EN 50318 zero-phase 4th-order Butterworth low-pass used for the statistics.
 
@@ -558,7 +562,11 @@ def low_pass(x, cutoff_hz: float, sample_hz: float) -> np.ndarray:
     numpy.ndarray
         The filtered series, in the unit of ``x``.
     """
-    return _core.dynamics_low_pass(series("x", x), real("cutoff_hz", cutoff_hz, "Hz"), real("sample_hz", sample_hz, "Hz"))
+    x = finite_series("x", x)
+    if x.size and np.abs(x).max() > LOW_PASS_MAX:
+        k = int(np.argmax(np.abs(x)))
+        raise ParameterError(f"x[{k}] = {x[k]:.6g} is out of range: allowed |x| <= {LOW_PASS_MAX:g} (the filter's overshoot must stay finite)")
+    return _core.dynamics_low_pass(x, real("cutoff_hz", cutoff_hz, "Hz"), real("sample_hz", sample_hz, "Hz"))
 
 
 def check_ranges(stats: Mapping[str, float], ranges: Mapping[str, tuple[float, float]]) -> dict[str, bool]:

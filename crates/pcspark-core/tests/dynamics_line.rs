@@ -184,3 +184,23 @@ fn bad_span_and_support_tables_name_their_key_paths() {
     c.catenary.span_length_m = None;
     assert_eq!(error_path(&c), "catenary.span_length_m");
 }
+
+/// A run that ends before the evaluation window begins (or starts after it ends) would have
+/// EN 50318 statistics of no sample: it is refused by the key that leaves the window empty.
+#[test]
+fn a_run_that_never_reaches_the_evaluation_window_is_refused_by_name() {
+    let text = include_str!("../../../python/pcspark/data/en50318_2018.toml");
+    let with = |key: &str, value: f64| {
+        let mut t: toml::Table = text.parse().expect("shipped file parses");
+        let sim = t["simulation"].as_table_mut().expect("a table");
+        sim.insert(key.into(), toml::Value::Float(value));
+        Config::from_toml(&toml::to_string(&t).expect("writes"))
+    };
+    let c = with("end_m", 300.0).expect("a run through the window");
+    let (a, b) = c.window_m();
+    let message = with("end_m", a - 10.0).expect_err("ends before the window").to_string();
+    assert!(message.contains("simulation.end_m") && message.contains("without a sample"), "{message}");
+    let message = with("start_m", b + 10.0).expect_err("starts after the window").to_string();
+    assert!(message.contains("simulation.start_m") && message.contains("without a sample"), "{message}");
+    assert!(with("end_m", a + 1.0).is_ok(), "a run into the window is accepted");
+}

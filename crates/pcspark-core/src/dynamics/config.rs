@@ -477,7 +477,28 @@ impl Config {
             last - 1e-9,
             "m",
         )?;
-        Ok(())
+        self.validate_window_reached(start, end)
+    }
+
+    /// Every pantograph passes through some of the evaluation window: otherwise its EN 50318
+    /// statistics would be of no sample at all.
+    fn validate_window_reached(&self, start: f64, end: f64) -> Result<()> {
+        let (a, b) = self.window_m();
+        let (key, value) = if end <= a {
+            ("simulation.end_m", end)
+        } else if start >= b {
+            ("simulation.start_m", start)
+        } else {
+            return Ok(());
+        };
+        Err(Error::config(
+            key,
+            format!(
+                "{value} m leaves the evaluation window [{a}, {b}] m (simulation.\
+                 evaluation_first_span, evaluation_spans) without a sample: the trailing \
+                 pantograph must end after {a} m and the leading one start before {b} m"
+            ),
+        ))
     }
 
     /// Start position of the leading pantograph and end position of the trailing one, m
