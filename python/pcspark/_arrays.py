@@ -46,6 +46,22 @@ def finite_series(name: str, values, unit: str = "-") -> np.ndarray:
     return arr
 
 
+def per_step(name: str, values, steps: int, unit: str) -> np.ndarray:
+    """A finite, non-negative scalar or one value per step as ``steps`` values (a current, A)."""
+    if np.ndim(values) == 0:
+        arr = np.full(steps, real(name, values, unit))
+    else:
+        arr = finite_series(name, values, unit)
+        if arr.size not in (1, steps):
+            raise ShapeError(f"{name} has {arr.size} values: give one or one per step ({steps})")
+        arr = np.broadcast_to(arr, (steps,)).copy()
+    bad = np.flatnonzero(~(np.isfinite(arr) & (arr >= 0.0)))
+    if bad.size:
+        k = int(bad[0])
+        raise ParameterError(f"{name}[{k}] = {arr[k]} {unit} is out of range: allowed [0, inf) {unit}")
+    return arr
+
+
 def broadcast(**named) -> tuple[tuple[int, ...], dict[str, np.ndarray]]:
     """Broadcast every argument against the others; return the shape and flat float64 arrays."""
     arrays = {name: _float64(name, values) for name, values in named.items()}

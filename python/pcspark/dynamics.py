@@ -19,7 +19,7 @@ import polars as pl
 
 from . import _core
 from ._arrays import finite_series, real, series, text as _text
-from .errors import ConfigError, ParameterError, ShapeError
+from .errors import ConfigError, ParameterError, PcsparkError, ShapeError
 from .survey import apply_survey
 from .wind import WindResult, wind_result
 
@@ -109,13 +109,29 @@ def to_toml(data: Mapping, _prefix: str = "") -> str:
     return "\n".join(lines)
 
 
-def _deep_update(base: dict, patch: Mapping) -> dict:
+def _merged(base: dict, patch: Mapping) -> dict:
+    """``patch`` merged onto ``base`` table by table, without changing ``base`` (the tables on
+    the patched paths are new, the others shared)."""
+    out = dict(base)
     for k, v in patch.items():
-        if isinstance(v, Mapping) and isinstance(base.get(k), dict):
-            _deep_update(base[k], v)
-        else:
-            base[k] = v
-    return base
+        out[k] = _merged(out[k], v) if isinstance(v, Mapping) and isinstance(out.get(k), dict) else v
+    return out
+
+
+#: Deepest nesting of tables and arrays in overrides.
+MAX_OVERRIDE_DEPTH = 16
+
+
+def _check_depth(value, path: str, depth: int = 0) -> None:
+    """Overrides nested at most :data:`MAX_OVERRIDE_DEPTH` tables or arrays deep."""
+    if depth > MAX_OVERRIDE_DEPTH:
+        raise ConfigError(f"{path}: nested more than {MAX_OVERRIDE_DEPTH} tables or arrays deep")
+    if isinstance(value, Mapping):
+        for k, v in value.items():
+            _check_depth(v, f"{path}.{k}", depth + 1)
+    elif isinstance(value, (list, tuple)):
+        for i, v in enumerate(value):
+            _check_depth(v, f"{path}[{i}]", depth + 1)
 
 
 def config_text(config, overrides: Mapping | None = None) -> str:
@@ -127,7 +143,8 @@ def config_text(config, overrides: Mapping | None = None) -> str:
         A path, TOML text, a shipped example name (:func:`example_names`) or a mapping of
         TOML tables.
     overrides : mapping, optional
-        Nested tables merged onto the configuration, e.g. ``{"simulation": {"dt_s": 5e-4}}``.
+        Nested tables merged onto the configuration, e.g. ``{"simulation": {"dt_s": 5e-4}}``
+        (a ``survey`` table among them included).
 
     Returns
     -------
@@ -137,10 +154,15 @@ def config_text(config, overrides: Mapping | None = None) -> str:
         the configuration file's folder, the shipped examples' folder, or the working folder
         for text and mappings).
     """
-    if overrides is not None and not isinstance(overrides, Mapping):
-        raise ShapeError(f"overrides must be a mapping of TOML tables, got {type(overrides).__name__}")
+    return _with_overrides(_prepared(config), overrides)
+
+
+def _prepared(config) -> tuple[str | dict, Path]:
+    """A configuration read once: its text (without a survey) or its tables with the survey
+    applied, and the folder relative file names are read from."""
     base = Path.cwd()
     if isinstance(config, Mapping):
+        _check_depth(config, "config")
         data = dict(config)
     elif not isinstance(config, (str, Path)):
         raise ShapeError(
@@ -154,19 +176,32 @@ def config_text(config, overrides: Mapping | None = None) -> str:
         elif isinstance(config, Path) or ("\n" not in text and "=" not in text):
             base = Path(text).parent
             text = read_config_file(text)
-        if overrides is None and "survey" not in text:
-            return text
-        try:
-            data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise ConfigError(f"invalid TOML: {exc}") from exc
-        if overrides is None and "survey" not in data:
-            return text
-    if "survey" in data:
-        data = apply_survey(data, base)
-    if overrides:
-        data = _deep_update(data, overrides)
-    return to_toml(data)
+        if "survey" not in text:
+            return text, base
+        data = _parse(text)
+        if "survey" not in data:
+            return text, base
+    return (apply_survey(data, base) if "survey" in data else data), base
+
+
+def _parse(text: str) -> dict:
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"invalid TOML: {exc}") from exc
+
+
+def _with_overrides(prepared: tuple[str | dict, Path], overrides: Mapping | None) -> str:
+    """The TOML text of a prepared configuration with ``overrides`` merged onto it (a survey
+    they name applied)."""
+    if overrides is not None and not isinstance(overrides, Mapping):
+        raise ShapeError(f"overrides must be a mapping of TOML tables, got {type(overrides).__name__}")
+    config, base = prepared
+    if overrides is None and isinstance(config, str):
+        return config
+    _check_depth(overrides or {}, "overrides")
+    data = _merged(_parse(config) if isinstance(config, str) else config, overrides or {})
+    return to_toml(apply_survey(data, base) if "survey" in data else data)
 
 
 def read_config_file(path) -> str:
@@ -399,7 +434,9 @@ def simulate_many(
     -------
     list of DynamicsResult
         One result per entry, in order, each equal to :func:`simulate` of the same inputs (to
-        the bit); ``info["wall_s"]`` is the wall time of the whole call.
+        the bit); ``info["wall_s"]`` is the wall time of the whole call. An entry that runs
+        window after window (``[simulation.travelling_window]``, of the file or of the entry)
+        runs as :func:`simulate` runs it, after the batch (``progress`` reports it on its own).
 
     Raises
     ------
@@ -414,20 +451,44 @@ def simulate_many(
 
     if isinstance(overrides, (str, bytes, Mapping)) or not isinstance(overrides, Sequence):
         raise ShapeError(f"overrides must be a sequence of mappings of TOML tables, got {type(overrides).__name__}")
+    prepared = _prepared(config)
     texts = []
     for k, entry in enumerate(overrides):
         if not isinstance(entry, Mapping):
             raise ShapeError(f"overrides[{k}] must be a mapping of TOML tables, got {type(entry).__name__}")
         try:
-            texts.append(config_text(config, entry))
+            texts.append(_with_overrides(prepared, entry))
         except (ConfigError, ShapeError) as exc:
             raise type(exc)(f"overrides[{k}]: {exc}") from None
     if progress is not None and not callable(progress):
         raise ShapeError(f"progress must be callable or None, got {type(progress).__name__}")
+    speed = real("speed_kmh", speed_kmh, "km/h")
+    windowed = [k for k, text in enumerate(texts) if _travelling_window(text)]
+    for k in windowed:
+        _named(k, lambda: _core.dynamics_check_config(texts[k]))
+    batched = [k for k in range(len(texts)) if k not in set(windowed)]
     t0 = time.perf_counter()
-    raws = _core.dynamics_simulate_many(texts, real("speed_kmh", speed_kmh, "km/h"), progress)
+    raws = dict(zip(batched, _core.dynamics_simulate_many([texts[k] for k in batched], speed, progress) if batched else []))
+    for k in windowed:
+        raws[k] = _named(k, lambda: _core.dynamics_simulate(texts[k], speed, progress))
     wall_s = time.perf_counter() - t0
-    return [_result(raw, wall_s) for raw in raws]
+    return [_result(raws[k], wall_s) for k in range(len(texts))]
+
+
+def _travelling_window(text: str) -> bool:
+    """The configuration runs window after window (``[simulation.travelling_window]``)."""
+    if "travelling_window" not in text:
+        return False
+    simulation = _parse(text).get("simulation", {})
+    return isinstance(simulation, dict) and "travelling_window" in simulation
+
+
+def _named(k: int, call):
+    """``call()``, its pcspark error named ``overrides[k]``."""
+    try:
+        return call()
+    except PcsparkError as exc:
+        raise type(exc)(f"overrides[{k}]: {exc}") from None
 
 
 @dataclass

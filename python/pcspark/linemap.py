@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 import polars as pl
 
-from ._arrays import finite_series, integer, positive, real
+from ._arrays import finite_series, integer, per_step, positive, real
 from . import _core
 from .arc import DEFAULT_MIN_ARC_S, ArcResult, combine_arcs, run_arcs
 from .dynamics import OUT_OF_REACH_GAP_M, DynamicsResult, config_text, line_geometry
@@ -63,6 +63,15 @@ class LineMap:
     uplift: pl.DataFrame | None = None
     dt_s: float | None = None
 
+    def __post_init__(self):
+        _check_table("bins", self.bins, ("x_start_m", "x_end_m", "in_window", "steps", "eta"))
+        _check_table("features", self.features, tuple(_FEATURE_SCHEMA))
+        integer("repetitions", self.repetitions, lo=1)
+        if self.series is not None:
+            _check_table("series", self.series, ("time_s", "x_m", "force_n", "in_window"))
+        if self.uplift is not None:
+            _check_table("uplift", self.uplift, ("support_x_m", "uplift_max_mm"))
+
     def window_summary(self) -> dict:
         """Over the bins in the evaluation window: ``steps``, ``eta`` (sparks over steps ×
         repetitions) and, with arcs, ``arcs`` and ``arc_energy_j`` (per repetition) and
@@ -103,6 +112,15 @@ class LineMap:
         steps × repetitions) and, with arcs, ``arcs`` and ``arc_energy_j`` (per repetition) and
         ``nq_pct``."""
         return _sums(self.bins.with_columns(km=(pl.col("x_start_m") // 1000.0).cast(pl.Int64)), "km")
+
+
+def _check_table(name: str, table, columns: tuple[str, ...]) -> None:
+    """``table`` is a polars DataFrame with ``columns``."""
+    if not isinstance(table, pl.DataFrame):
+        raise ShapeError(f"{name} must be a polars.DataFrame, got {type(table).__name__}")
+    missing = sorted(set(columns) - set(table.columns))
+    if missing:
+        raise ShapeError(f"{name} lacks column(s) {', '.join(missing)}: give {', '.join(columns)}")
 
 
 def _sums(b: pl.DataFrame, by: str | None = None) -> pl.DataFrame:
@@ -294,6 +312,7 @@ def contact_points(
         While no point touches (a contact loss), the whole current is given to the wire nearest
         the head, where the arc burns.
     """
+    _check_run(dynamics)
     pantograph = integer("pantograph", pantograph, 0, len(dynamics.stats) - 1)
     total = dynamics.contact_total.filter(pl.col("pantograph") == pantograph)
     keep = total["in_window"].to_numpy() if window_only else np.ones(total.height, dtype=bool)
@@ -301,7 +320,7 @@ def contact_points(
     gaps = dynamics.wire_gaps(pantograph)[:, keep]
     total = total.filter(pl.Series(keep))
     return points_of_series(
-        forces, gaps, total["x_m"].to_numpy(), _current(current_a, forces.shape[1]), dt_s=float(dynamics.info["dt_s"]),
+        forces, gaps, total["x_m"].to_numpy(), per_step("current_a", current_a, forces.shape[1], "A"), dt_s=float(dynamics.info["dt_s"]),
         speed_kmh=speed_kmh, start_s=float(total["time_s"][0]) if total.height else 0.0, arcs=arcs, **spark_kwargs,
     )
 
@@ -353,20 +372,6 @@ def points_of_series(
     return ContactPoints(sparks, arc_runs, fraction * current_a, active)
 
 
-def _current(current_a, steps: int) -> np.ndarray:
-    """The pantograph current per step: a finite, non-negative scalar or one value per step, A."""
-    scalar = np.ndim(current_a) == 0
-    arr = np.array([real("current_a", current_a, "A")]) if scalar else finite_series("current_a", current_a, "A")
-    if arr.size == 1:
-        arr = np.full(steps, arr[0])
-    if arr.size != steps:
-        raise ShapeError(f"current_a has {arr.size} values: give one or one per step of the run ({steps})")
-    if (arr < 0.0).any():
-        k = int(np.flatnonzero(arr < 0.0)[0])
-        raise ParameterError(f"current_a[{k}] = {arr[k]} A is out of range: allowed [0, inf) A")
-    return arr
-
-
 def line_map(
     dynamics: DynamicsResult,
     spark: SparkRateResult | ContactPoints,
@@ -401,8 +406,7 @@ def line_map(
     LineMap
         With the run's force per step and the steady arms' uplift, for :func:`pcspark.assessment`.
     """
-    if not isinstance(dynamics, DynamicsResult):
-        raise ShapeError(f"dynamics must be a pcspark.DynamicsResult (pcspark.simulate), got {type(dynamics).__name__}")
+    _check_run(dynamics)
     pantograph = integer("pantograph", pantograph, 0, len(dynamics.stats) - 1)
     points = _as_points(spark, arcs)
     total = dynamics.contact_total.filter(pl.col("pantograph") == pantograph)
@@ -411,6 +415,11 @@ def line_map(
     series = total.head(points.steps).select("time_s", "x_m", "force_n", "in_window")
     uplift = dynamics.supports.group_by("support_x_m", maintain_order=True).agg(uplift_max_mm=1e3 * pl.col("uplift_m").max())
     return map_of_series(series, points, dt_s=float(dynamics.info["dt_s"]), bin_m=bin_m, features=features, uplift=uplift, window_m=tuple(dynamics.info["window_m"]))
+
+
+def _check_run(dynamics) -> None:
+    if not isinstance(dynamics, DynamicsResult):
+        raise ShapeError(f"dynamics must be a pcspark.DynamicsResult (pcspark.simulate), got {type(dynamics).__name__}")
 
 
 def _as_points(spark, arcs) -> ContactPoints:
@@ -529,7 +538,7 @@ def record_map(
     force = finite_series("force_n", record["force_n"].to_numpy(), "N")
     gaps = finite_series("gap_m", record["gap_m"].to_numpy(), "m")[None, :] if "gap_m" in record.columns else None
     x = record["x_m"].to_numpy()
-    points = points_of_series(force[None, :], gaps, x, _current(current_a, t.size), dt_s=dt_s, speed_kmh=speed_kmh, start_s=float(t[0]), arcs=arcs, **spark_kwargs)
+    points = points_of_series(force[None, :], gaps, x, per_step("current_a", current_a, t.size, "A"), dt_s=dt_s, speed_kmh=speed_kmh, start_s=float(t[0]), arcs=arcs, **spark_kwargs)
     series = record.select("time_s", "x_m", "force_n").with_columns(in_window=pl.lit(True))
     return map_of_series(series, points, dt_s=dt_s, bin_m=bin_m, features=features)
 
@@ -538,12 +547,11 @@ def run_record(dynamics: DynamicsResult, current_a=None, *, pantograph: int = 0,
     """A run as an inspection record (:func:`pcspark.read_record`'s columns): ``time_s``, ``x_m``,
     ``force_n`` (summed over the wires), ``gap_m`` and, with ``current_a`` (A, scalar or one per
     step of the run), ``current_a``; with ``window_only`` the steps in the evaluation window."""
-    if not isinstance(dynamics, DynamicsResult):
-        raise ShapeError(f"dynamics must be a pcspark.DynamicsResult (pcspark.simulate), got {type(dynamics).__name__}")
+    _check_run(dynamics)
     pantograph = integer("pantograph", pantograph, 0, len(dynamics.stats) - 1)
     c = dynamics.contact_total.filter(pl.col("pantograph") == pantograph)
     if current_a is not None:
-        c = c.with_columns(current_a=pl.Series(_current(current_a, c.height)))
+        c = c.with_columns(current_a=pl.Series(per_step("current_a", current_a, c.height, "A")))
     if window_only:
         c = c.filter(pl.col("in_window"))
     return c.select("time_s", "x_m", "force_n", "gap_m", *(["current_a"] if current_a is not None else []))

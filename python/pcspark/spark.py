@@ -16,7 +16,7 @@ import numpy as np
 import polars as pl
 
 from . import _core
-from ._arrays import U64_MAX, broadcast, integer, limit, positive, real, series, text
+from ._arrays import U64_MAX, broadcast, integer, limit, per_step, positive, real, series, text
 from .arc import DEFAULT_MIN_ARC_S, ArcModel, ArcResult, run_arcs
 from .errors import ParameterError, ShapeError
 from .materials import DEFAULT_HARDNESS_BASIS, HARDNESS_BASES, WireMaterial, strip_resistivity, wire_material
@@ -121,6 +121,24 @@ def contact_resistance(
     return out.reshape(shape)
 
 
+def _point_forces(forces_n) -> np.ndarray:
+    """Forces of the contact points as a finite float64 array of shape (points, steps), N."""
+    try:
+        f = np.atleast_2d(np.asarray(forces_n))
+    except ValueError as exc:
+        raise ShapeError(f"forces_n must be an array of shape (points, steps): {exc}") from None
+    if f.dtype.kind not in "iuf":
+        raise ShapeError(f"forces_n must be real numbers of shape (points, steps), got dtype {f.dtype}")
+    if f.ndim != 2:
+        raise ShapeError(f"forces_n: expected shape (points, steps), got {f.shape}")
+    f = f.astype(np.float64)
+    bad = np.argwhere(~np.isfinite(f))
+    if bad.size:
+        i, k = (int(v) for v in bad[0])
+        raise ParameterError(f"forces_n[{i}, {k}] = {f[i, k]} N is not finite: allowed finite values in N")
+    return f
+
+
 def split_current(forces_n, current_a, hardness_pa, rho_strip_ohm_m, rho_wire_ohm_m, *, n_spots: float = 11.5, mu: float = 0.85) -> np.ndarray:
     """The pantograph current divided between its contact points by their contact resistances.
 
@@ -149,14 +167,18 @@ def split_current(forces_n, current_a, hardness_pa, rho_strip_ohm_m, rho_wire_oh
         Current of each point at each step, A, shape of ``forces_n``; the columns sum to the
         current where any point has force.
     """
-    f = np.atleast_2d(np.asarray(forces_n, dtype=float))
-    if f.ndim != 2:
-        raise ShapeError(f"forces_n: expected shape (points, steps), got {f.shape}")
-    current = np.broadcast_to(np.asarray(current_a, dtype=float), f.shape[1:])
+    f = _point_forces(forces_n)
+    current = per_step("current_a", current_a, f.shape[1], "A")
     touching = f > 0.0
     conductance = np.zeros_like(f)
     if touching.any():
         r = contact_resistance(f[touching], n_spots, hardness_pa, rho_strip_ohm_m, rho_wire_ohm_m, mu=mu)
+        if not (np.isfinite(r).all() and (r > 0.0).all()):
+            raise ParameterError(
+                f"the contact resistance of hardness_pa = {hardness_pa!r:.40}, rho_strip_ohm_m = {rho_strip_ohm_m!r:.40}, "
+                f"rho_wire_ohm_m = {rho_wire_ohm_m!r:.40}, n_spots = {n_spots!r:.40} is not a positive finite value "
+                f"in Ω at some force: allowed inputs that give 0 < R < inf Ω"
+            )
         conductance[touching] = 1.0 / r
     total = conductance.sum(axis=0)
     share = np.divide(conductance, total, out=np.zeros_like(f), where=total > 0.0)

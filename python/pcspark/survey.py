@@ -19,6 +19,11 @@ import polars as pl
 
 from .errors import ConfigError
 
+#: Largest deviations a survey may give, m: the bounds of the tables they become
+#: (``irregularity.profile_m`` ±0.1 m, ``catenary.stagger_profile_m`` ±1 m in the core), checked
+#: here so that an error names the survey's file, column and row.
+LIMITS_M = {"height_m": 0.1, "stagger_m": 1.0}
+
 #: Largest survey file read, bytes (a 100 km line sampled every 0.1 m is about 30 MB).
 MAX_SURVEY_BYTES = 200_000_000
 
@@ -29,14 +34,14 @@ def apply_survey(data: dict, base: Path) -> dict:
     Parameters
     ----------
     data : dict
-        The parsed TOML tables; changed in place.
+        The parsed TOML tables (not changed).
     base : pathlib.Path
         Folder against which a relative ``survey.file`` is resolved.
 
     Returns
     -------
     dict
-        ``data``, without ``survey``, with ``irregularity.profile_m`` and, when the file has a
+        A copy of ``data`` without ``survey``, with ``irregularity.profile_m`` and, when the file has a
         ``stagger_m`` column, ``catenary.stagger_profile_m``.
 
     Raises
@@ -45,6 +50,7 @@ def apply_survey(data: dict, base: Path) -> dict:
         A survey table with other keys than ``file``, an unreadable file, missing columns, x not
         increasing or values not finite, or a height table given twice.
     """
+    data = dict(data)
     survey = data.pop("survey")
     if not isinstance(survey, dict) or set(survey) != {"file"} or not isinstance(survey["file"], str):
         raise ConfigError('survey: takes one key, file = "PATH.csv" (columns x_m, height_m[, stagger_m])')
@@ -52,15 +58,17 @@ def apply_survey(data: dict, base: Path) -> dict:
     if not path.is_absolute():
         path = base / path
     table = _read(path)
-    irregularity = data.setdefault("irregularity", {})
+    if not isinstance(data.get("irregularity", {}), dict):
+        raise ConfigError("irregularity: expected a table (the survey's heights go into it)")
+    irregularity = data["irregularity"] = dict(data.get("irregularity", {}))
     if "profile_m" in irregularity:
         raise ConfigError(f"survey.file = {survey['file']!r}: irregularity.profile_m gives the heights too; give one of them")
     x = table["x_m"].to_list()
     irregularity["profile_m"] = [[a, b] for a, b in zip(x, table["height_m"].to_list())]
     if "stagger_m" in table.columns:
-        catenary = data.get("catenary")
-        if not isinstance(catenary, dict):
+        if not isinstance(data.get("catenary"), dict):
             raise ConfigError("catenary: missing table (the survey's stagger goes into it)")
+        catenary = data["catenary"] = dict(data["catenary"])
         catenary["stagger_profile_m"] = [[a, b] for a, b in zip(x, table["stagger_m"].to_list())]
     return data
 
@@ -96,4 +104,9 @@ def _read(path: Path) -> pl.DataFrame:
     for i in range(1, len(x)):
         if x[i] <= x[i - 1]:
             raise ConfigError(f"{name}: x_m must increase, row {i} has {x[i]} m after {x[i - 1]} m")
+    for c, limit in LIMITS_M.items():
+        if c in table.columns:
+            bad = [i for i, v in enumerate(table[c].to_list()) if abs(v) > limit]
+            if bad:
+                raise ConfigError(f"{name}: {c} at row {bad[0]} = {table[c][bad[0]]} m is out of range: allowed [-{limit:g}, {limit:g}] m")
     return table

@@ -212,7 +212,40 @@ def _check_item(path: str, name: str, value, base: dict) -> None:
 def study_cases(study: Mapping, plan_dir: Path | None = None) -> list[dict]:
     """The cases of a study (a parsed study file): base × vary, base ← each [[case]], or the
     [sampling] plan (written to / read back from ``plan_dir/plan.json``, the study's output
-    directory, where `pcspark sensitivity DIR` finds it)."""
+    directory, where `pcspark sensitivity DIR` finds it). Every distinct catenary with its
+    ``dynamics_overrides`` is checked as the dynamics would read it, before any case runs."""
+    cases = _study_cases(study, plan_dir)
+    _check_dynamics_overrides(cases, study.get("base", {}))
+    return cases
+
+
+def _check_dynamics_overrides(cases: list[dict], base: Mapping) -> None:
+    """Each distinct (catenary, ``dynamics_overrides``) of the cases read by the core's
+    configuration check; an error names the key path of the study file."""
+    import json
+
+    from .. import _core
+    from ..dynamics import config_text
+    from ..errors import PcsparkError
+
+    seen = set()
+    for i, case in enumerate(cases):
+        overrides = case.get("dynamics_overrides")
+        if not overrides:
+            continue
+        catenary = case.get("catenary", CASE_KEYS["catenary"].default)
+        key = (catenary, json.dumps(overrides, sort_keys=True, default=repr))
+        if key in seen:
+            continue
+        seen.add(key)
+        path = "base.dynamics_overrides" if overrides == base.get("dynamics_overrides") else f"dynamics_overrides of case {i}"
+        try:
+            _core.dynamics_check_config(config_text(catenary, overrides))
+        except PcsparkError as exc:
+            raise ConfigError(f"{path}: {exc}") from None
+
+
+def _study_cases(study: Mapping, plan_dir: Path | None) -> list[dict]:
     for name in study:
         if name not in STUDY_KEYS:
             raise ConfigError(f"{name}: unknown key of a study file; known: {', '.join(STUDY_KEYS)}")
