@@ -512,3 +512,24 @@ def test_record_map_and_assessment_with_a_hostile_argument(data):
     fuzz_kwargs(lambda **k: known(pcspark.assessment(m, **k)), {"speed_kmh": 300.0, "per_km": False}, data)
     limits = {"supply": "ac", "mean_force_n": (50.0, 150.0), "std_ratio": 0.3, "max_force_n": 300.0, "nq_pct": 0.2, "contact_loss_pct": 1.0, "uplift_mm": 100.0}
     fuzz_kwargs(lambda **k: known(pcspark.assessment(m, speed_kmh=300.0, limits=pcspark.AssessmentLimits(**k))), limits, data)
+
+
+@FUZZ
+@given(st.data())
+def test_split_current_with_a_hostile_argument(data):
+    from pcspark.spark import split_current
+
+    base = dict(forces_n=np.full((2, 5), 100.0), current_a=300.0, hardness_pa=3.6e8, rho_strip_ohm_m=7e-6, rho_wire_ohm_m=2.4e-8, n_spots=11.5, mu=0.85)
+    fuzz_kwargs(split_current, base, data)
+
+
+@FUZZ
+@given(st.data())
+def test_study_dynamics_overrides_are_checked_before_the_study_runs(data):
+    from pcspark.study.schema import study_cases
+
+    table = data.draw(st.sampled_from(["simulation", "catenary", "pantograph", "contact", "irregularity"]))
+    key = data.draw(st.sampled_from(["dt_s", "element_length_m", "evaluation_spans", "end_m", "spans", "uplift_n", "stiffness_n_m", "amplitude_m", "unknown"]))
+    value = data.draw(st.sampled_from(_SCALARS[:11] + ["abc", [], {}]))
+    study = {"base": {"catenary": "en50318_2018", "dynamics_overrides": {table: {key: value}}}}
+    check(lambda: study_cases(study), "dynamics_overrides")

@@ -20,8 +20,7 @@ MISSING = {"catenary": {"defects": [{"kind": "missing_dropper", "span": 2, "drop
 
 
 def _quick(extra=None):
-    out = json.loads(json.dumps(QUICK))
-    return dynamics._deep_update(out, extra or {})
+    return dynamics._merged(QUICK, extra or {})
 
 
 def test_the_shipped_example_has_its_dropper_missing_and_runs():

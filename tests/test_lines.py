@@ -119,6 +119,6 @@ def test_bad_line_files_name_their_key_path(change, path):
     import tomllib
 
     data = tomllib.loads(dynamics.config_text("line_overlap"))
-    dynamics._deep_update(data["line"]["section"][0], change)
+    data["line"]["section"][0] = dynamics._merged(data["line"]["section"][0], change)
     with pytest.raises((ConfigError, ValueError), match=path):
         pcspark.static_analysis(dynamics.to_toml(data))

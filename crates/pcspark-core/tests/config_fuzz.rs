@@ -11,10 +11,14 @@ use proptest::prelude::*;
 use std::collections::BTreeSet;
 use toml::{Table, Value};
 
-const DYNAMICS: [&str; 3] = [
+const DYNAMICS: [&str; 6] = [
     include_str!("../../../python/pcspark/data/en50318_2002.toml"),
     include_str!("../../../python/pcspark/data/en50318_2018.toml"),
     include_str!("../../../python/pcspark/data/beijing_shanghai_350.toml"),
+    // Lines: sections and an overlap, a defect, kilometres with a travelling window.
+    include_str!("../../../python/pcspark/data/line_overlap.toml"),
+    include_str!("../../../python/pcspark/data/line_missing_dropper.toml"),
+    include_str!("../../../python/pcspark/data/line_5km.toml"),
 ];
 
 /// Optional keys the schema has but the shipped files leave out (`None` is not serialised).

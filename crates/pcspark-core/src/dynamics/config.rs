@@ -377,9 +377,22 @@ impl Config {
             "simulation.element_length_m",
             s.element_length_m,
             1e-3,
-            shortest.max(1e-3),
+            f64::INFINITY,
             "m",
         )?;
+        if s.element_length_m > shortest.max(1e-3) {
+            return Err(Error::config(
+                "simulation.element_length_m",
+                format!(
+                    "{} m is longer than the shortest interval between the droppers and \
+                     supports of a span, {shortest:.4} m (catenary.droppers.positions_m, \
+                     catenary.span[i].dropper_positions_m): place the droppers further apart \
+                     or give an element length in [0.001, {:.4}] m",
+                    s.element_length_m,
+                    shortest.max(1e-3)
+                ),
+            ));
+        }
         self.validate_mesh_size()?;
         let spans = self.line_geometry().span_count();
         if s.evaluation_spans == 0 || s.evaluation_first_span + s.evaluation_spans > spans - 1 {
