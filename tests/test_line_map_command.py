@@ -238,3 +238,20 @@ def test_arcs_of_several_points_combine_by_adding_up(short_run):
         assert two.summary[key] == pytest.approx(a.summary[key], rel=1e-12)
     with pytest.raises(ShapeError, match="results must be"):
         combine_arcs([])
+
+
+def test_study_line_map_writes_one_map_per_case_summing_to_its_eta(tmp_path):
+    study = tmp_path / "study.toml"
+    study.write_text(
+        '[base]\ncatenary = "en50318_2018"\nspeed_kmh = 300.0\nrepetitions = 3\n'
+        'dynamics_overrides = { catenary = { spans = 6 }, simulation = { element_length_m = 1.0, dt_s = 1e-3, evaluation_first_span = 2, evaluation_spans = 2 } }\n'
+        '[vary]\ncurrent = [200.0, 600.0]\n'
+    )
+    out = tmp_path / "out"
+    res = CliRunner().invoke(main, ["study", str(study), "--out", str(out), "--workers", "1", "--line-map"])
+    assert res.exit_code == 0, res.output
+    table = pl.read_parquet(out / "results.parquet")
+    maps = sorted((out / "line_maps").iterdir())
+    assert len(maps) == 2
+    sums = sorted(pl.read_parquet(p)["eta_share"].sum() for p in maps)
+    assert sums == pytest.approx(sorted(table["eta"].to_list()), rel=1e-12)
