@@ -196,8 +196,8 @@ fn a_run_that_never_reaches_the_evaluation_window_is_refused_by_name() {
         sim.insert(key.into(), toml::Value::Float(value));
         Config::from_toml(&toml::to_string(&t).expect("writes"))
     };
-    let c = with("end_m", 300.0).expect("a run through the window");
-    let (a, b) = c.window_m();
+    let (a, b) = Config::from_toml(text).expect("shipped").window_m();
+    assert!(with("end_m", 0.5 * (a + b)).is_ok(), "a run ending inside the window");
     let message = with("end_m", a - 10.0).expect_err("ends before the window").to_string();
     assert!(message.contains("simulation.end_m") && message.contains("without a sample"), "{message}");
     let message = with("start_m", b + 10.0).expect_err("starts after the window").to_string();
