@@ -1,7 +1,8 @@
 //! Checks of spans and supports of their own (`[[catenary.span]]`, `[[catenary.support]]`):
 //! equal spans written out one by one give today's model bit for bit, a line of unequal spans
 //! with its own heights is shape-found to its design, a cut-out of spans keeps the absolute
-//! positions, and bad tables name their key paths.
+//! positions, a line kilometres from the origin is the line at the origin, and bad tables name
+//! their key paths.
 
 use pcspark_core::Error;
 use pcspark_core::dynamics::catenary::Catenary;
@@ -62,6 +63,32 @@ fn equal_spans_written_out_give_the_same_run_bit_for_bit() {
     );
     assert!(a.contact_force_n[0].iter().any(|&f| f > 0.0));
     assert_eq!(a, b);
+}
+
+/// The same catenary 20 km along the track, in 3-D: the static Newton iteration converges (its
+/// tolerance, 10⁻⁴ N, is absolute, and the elements' chords are taken relative to the nodes,
+/// not as differences of positions 20 km from the origin) and the run is the run at the origin:
+/// the same number of steps and contact forces equal to within 10⁻⁶ N (rounding of the node
+/// coordinates alone).
+#[test]
+fn a_line_kilometres_along_runs_as_at_the_origin() {
+    let mut c = short_2018();
+    c.simulation.vertical_plane = false;
+    let mut far = c.clone();
+    far.catenary.start_m = 20_000.0;
+    let v = 300.0 / 3.6;
+    let (near, far) = (Model::new(&c, v).unwrap(), Model::new(&far, v).unwrap());
+    assert!(far.catenary.shape_residual_n < 1e-2, "{}", far.catenary.shape_residual_n);
+    let a = Run::new(&near).unwrap().finish().unwrap();
+    let b = Run::new(&far).unwrap().finish().unwrap();
+    assert_eq!(a.time_s.len(), b.time_s.len());
+    let worst = a.contact_force_n[0]
+        .iter()
+        .zip(&b.contact_force_n[0])
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6, "contact forces differ by {worst} N");
+    assert!(a.contact_force_n[0].iter().any(|&f| f > 100.0));
 }
 
 /// A line of unequal spans, per-span droppers and pre-sag, and support heights and staggers.

@@ -51,7 +51,7 @@ impl BarBasis {
         let [a, c] = b.nodes;
         let (st, shift_m) = match reference_u {
             Some(u) => (
-                bar_state(s, bar, u),
+                s.bar_state(b, u),
                 std::array::from_fn(|i| u[s.dof(c, i)] - u[s.dof(a, i)]),
             ),
             None => (b.state(&s.coords[a], &s.coords[c]), [0.0; 3]),
@@ -69,7 +69,7 @@ impl BarBasis {
     /// N(u) = f(u) − f(u_r) − K_r·(u_b − u_a − (u_r,b − u_r,a)) on the bar's second node, and
     /// whether it is slack.
     fn nonlinear(&self, s: &Structure, u: &[f64]) -> ([f64; 3], bool) {
-        let st = bar_state(s, self.bar, u);
+        let st = s.bar_state(&s.bars[self.bar], u);
         let f = force_vector(&st);
         let [a, b] = s.bars[self.bar].nodes;
         let du: [f64; 3] =
@@ -448,11 +448,6 @@ impl Remainder {
         }
         worst
     }
-}
-
-fn bar_state(s: &Structure, bar: usize, u: &[f64]) -> BarState {
-    let [a, b] = s.bars[bar].nodes;
-    s.bars[bar].state(&s.position(u, a), &s.position(u, b))
 }
 
 fn force_vector(st: &BarState) -> [f64; 3] {

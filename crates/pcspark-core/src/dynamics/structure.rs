@@ -2,7 +2,7 @@
 //! lumped masses: the catenary of eq. 12 once its geometry is known. Three translational degrees
 //! of freedom per node, `dof = 3·node + axis` (axis 0 along track, 1 lateral, 2 vertical up).
 
-use super::element::{Axial, Bar, Bend, Chord};
+use super::element::{Axial, Bar, BarState, Bend, Chord};
 
 /// Gravitational acceleration, m/s².
 pub const GRAVITY_M_S2: f64 = 9.81;
@@ -231,15 +231,23 @@ impl Structure {
         self.fixed[dof] = true;
     }
 
-    /// Current position of `node` for displacements `u`.
+    /// Chord from node `nodes[0]` to node `nodes[1]` at displacements `u`, m: the reference
+    /// chord X_b − X_a plus u_b − u_a. Taken as these two differences, not as the difference of
+    /// the two current positions, so that its rounding error is relative to the chord and not
+    /// to the nodes' distance from the origin (kilometres along a line: a position's last bit
+    /// there, ~10⁻¹² m, would be a strain of ~4·10⁻¹² on a 0.25 m element, an axial force of
+    /// ~10⁻⁴ N, the static solve's tolerance).
     #[inline]
-    pub fn position(&self, u: &[f64], node: usize) -> [f64; 3] {
-        let x = self.coords[node];
-        [
-            x[0] + u[self.dof(node, 0)],
-            x[1] + u[self.dof(node, 1)],
-            x[2] + u[self.dof(node, 2)],
-        ]
+    pub fn chord_m(&self, nodes: [usize; 2], u: &[f64]) -> [f64; 3] {
+        let [a, b] = nodes;
+        let (xa, xb) = (self.coords[a], self.coords[b]);
+        std::array::from_fn(|i| (xb[i] - xa[i]) + (u[self.dof(b, i)] - u[self.dof(a, i)]))
+    }
+
+    /// Length, direction and axial force of `bar` at displacements `u` (from [`Self::chord_m`]).
+    #[inline]
+    pub fn bar_state(&self, bar: &Bar, u: &[f64]) -> BarState {
+        bar.state_of_chord(&self.chord_m(bar.nodes, u))
     }
 
     /// Internal force f_int(u) (elastic forces of bars, bends and springs), added into `out`.
@@ -248,7 +256,7 @@ impl Structure {
         let mut slack = 0;
         for bar in &self.bars {
             let [a, b] = bar.nodes;
-            let s = bar.state(&self.position(u, a), &self.position(u, b));
+            let s = self.bar_state(bar, u);
             slack += usize::from(s.slack);
             for axis in 0..3 {
                 let f = s.force_n * s.n[axis];
@@ -281,20 +289,12 @@ impl Structure {
             .zip(c)
             .map(|(bar, &c)| {
                 let [xa, xb] = bar.nodes.map(|n| self.coords[n]);
-                let s = bar.state(&xa, &xb);
+                let chord_m = std::array::from_fn(|i| xb[i] - xa[i]);
+                let s = bar.state_of_chord(&chord_m);
                 let [material, geometric] = bar.tangent_stiffness(&s);
-                let n_r = match stability_u {
-                    Some(u) => {
-                        bar.state(
-                            &self.position(u, bar.nodes[0]),
-                            &self.position(u, bar.nodes[1]),
-                        )
-                        .n
-                    }
-                    None => s.n,
-                };
+                let n_r = stability_u.map_or(s.n, |u| self.bar_state(bar, u).n);
                 ReferenceBar {
-                    chord_m: std::array::from_fn(|i| xb[i] - xa[i]),
+                    chord_m,
                     l0_m: bar.l0_m,
                     material_n_m: bar.ea_n / bar.l0_m,
                     geometric_n_m: geometric,
@@ -560,10 +560,7 @@ impl Structure {
         self.bars
             .iter()
             .map(|bar| {
-                bar.tangent_block(&bar.state(
-                    &self.position(u, bar.nodes[0]),
-                    &self.position(u, bar.nodes[1]),
-                ))
+                bar.tangent_block(&self.bar_state(bar, u))
             })
             .collect()
     }
@@ -607,8 +604,7 @@ impl Structure {
         let mut t = Vec::with_capacity(36 * self.bars.len() + 18 * self.bends.len());
         for bar in &self.bars {
             let [a, b] = bar.nodes;
-            let s = bar.state(&self.position(u, a), &self.position(u, b));
-            let k = bar.tangent_block(&s);
+            let k = bar.tangent_block(&self.bar_state(bar, u));
             for (i, row) in k.iter().enumerate() {
                 for (j, &kij) in row.iter().enumerate() {
                     t.push((self.dof(a, i), self.dof(a, j), kij));

@@ -100,9 +100,8 @@ impl Catenary {
         let zero = vec![0.0; s.dofs()];
         for (d, design) in self.droppers.iter_mut().zip(design_bars) {
             let bar = s.bars[d.bar];
-            let [a, b] = bar.nodes;
-            let before = design.state(&s.position(&zero, a), &s.position(&zero, b));
-            let after = bar.state(&s.position(&u, a), &s.position(&u, b));
+            let before = s.bar_state(design, &zero);
+            let after = s.bar_state(&bar, &u);
             d.length_m += after.l_m - before.l_m;
             d.force_n = if after.slack {
                 0.0

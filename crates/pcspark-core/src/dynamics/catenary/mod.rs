@@ -106,8 +106,7 @@ impl Catenary {
             d.bar = s.bars.len() - 1;
         }
         for (bar, _) in bars.iter().zip(&is_dropper).filter(|(_, d)| !**d) {
-            let [a, b] = bar.nodes;
-            let st = bar.state(&s.position(&zero, a), &s.position(&zero, b));
+            let st = s.bar_state(bar, &zero);
             s.chords.push(Chord {
                 nodes: bar.nodes,
                 stiffness_n_m: st.force_n / st.l_m,

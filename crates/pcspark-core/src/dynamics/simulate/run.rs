@@ -208,12 +208,7 @@ impl<'m, F: Borrow<Factor>> Run<'m, F> {
         }
         for (k, d) in m.catenary.droppers.iter().enumerate() {
             let bar = &s.bars[d.bar];
-            let f = bar
-                .state(
-                    &s.position(&self.state.u, bar.nodes[0]),
-                    &s.position(&self.state.u, bar.nodes[1]),
-                )
-                .force_n;
+            let f = s.bar_state(bar, &self.state.u).force_n;
             let r = &mut out.dropper_force_range_n[k];
             r[0] = r[0].min(f);
             r[1] = r[1].max(f);
