@@ -12,6 +12,7 @@
 //! - [`grid`]: the vehicle–grid model (AT network, CRH380BL-type EMU, T1–T10 run; section 3.2);
 //! - [`materials`]: contact-wire alloys and pantograph strips with their sources;
 //! - [`stats`], [`random`], [`check`], [`limits`]: shared numerical helpers and size limits;
+//! - [`ordered`]: independent jobs on the rayon pool, their results in order;
 //! - [`toml_file`]: configuration files with the key path in every error.
 //!
 //! SI units everywhere; every public function validates its input and returns [`Error`] rather
@@ -25,6 +26,7 @@ pub mod error;
 pub mod grid;
 pub mod limits;
 pub mod materials;
+pub mod ordered;
 pub mod random;
 pub mod spark;
 pub mod stats;

@@ -1,6 +1,7 @@
 //! The travelling window (`[simulation.travelling_window]`): a line within one window is run
 //! exactly as one model; on a long line the windows' joined records follow one model of the
-//! whole line within the truncation's error, on the line's time grid, with every dropper once.
+//! whole line within the truncation's error, on the line's time grid, with every dropper once;
+//! the windows run side by side give the same records for any number of threads.
 
 use pcspark_core::dynamics::travelling_window::TravellingWindowConfig;
 use pcspark_core::dynamics::{Config, Model, Run, WindowedRun, en50318};
@@ -114,6 +115,28 @@ fn travelling_window_follows_the_whole_line() {
     assert_eq!(x.len(), whole.dropper_force_range_n.len());
     assert!(x.windows(2).all(|p| p[0] < p[1]));
     assert!(o.dropper_force_range_n.iter().all(|r| r[0] <= r[1]));
+}
+
+/// The windows are independent models run side by side on the rayon pool and joined in order:
+/// the records, droppers and summary are the same bits on 1, 2 and 3 threads.
+#[test]
+fn windows_give_the_same_records_on_any_number_of_threads() {
+    let mut c = line_2002(30);
+    c.simulation.travelling_window = Some(TravellingWindowConfig::default());
+    let v = 300.0 / 3.6;
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| WindowedRun::new(&c, v).unwrap().finish().unwrap())
+    };
+    let one = on(1);
+    assert_eq!(one.windows, 4);
+    assert!(one.output.contact_force_n[0].iter().any(|&f| f > 100.0));
+    for threads in [2, 3] {
+        assert!(on(threads) == one, "{threads} threads differ from one");
+    }
 }
 
 #[test]

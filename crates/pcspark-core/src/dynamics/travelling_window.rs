@@ -21,6 +21,9 @@ use super::simulate::{Model, Run, RunOutput};
 pub use super::travelling_window_config::TravellingWindowConfig;
 use crate::check;
 use crate::error::{Error, Result};
+use crate::ordered::OrderedJobs;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// One window: its spans and the global steps it records.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,12 +40,83 @@ struct Window {
     wires: Vec<usize>,
 }
 
-/// A run of a line window after window: [`WindowedRun::run_next`] runs one window.
+/// What the join keeps of a window's run: its records and what it reads of the window's model.
 #[derive(Debug)]
-pub struct WindowedRun {
+struct WindowRecords {
+    out: RunOutput,
+    head_z0_m: Vec<f64>,
+    free_dofs: usize,
+    shape_residual_n: f64,
+    droppers: Vec<Dropper>,
+}
+
+/// The line's configuration, speed and windows, shared by the windows' jobs.
+#[derive(Debug)]
+struct Plan {
     config: Config,
     speed_m_s: f64,
     windows: Vec<Window>,
+}
+
+/// Simulated time a window's run advances between two looks at the stop flag, s.
+const STOP_CHECK_S: f64 = 0.25;
+
+impl Plan {
+    /// Build and run window `k` (`None`: stopped by `stop` between two chunks of its run); the
+    /// model is dropped before the records are returned.
+    fn run_window(&self, k: usize, stop: &AtomicBool) -> Option<Result<WindowRecords>> {
+        let run = || -> Result<Option<WindowRecords>> {
+            let model = Model::new(&self.window_config(&self.windows[k])?, self.speed_m_s)?;
+            let mut run = Run::new(&model)?;
+            while !run.finished() {
+                if stop.load(Ordering::Relaxed) {
+                    return Ok(None);
+                }
+                run.advance_to(run.time_s() + STOP_CHECK_S)?;
+            }
+            Ok(Some(WindowRecords {
+                out: run.output,
+                head_z0_m: (0..model.pantographs.len())
+                    .map(|p| model.head_z0_m(p))
+                    .collect(),
+                free_dofs: model.free_dofs(),
+                shape_residual_n: model.catenary.shape_residual_n,
+                droppers: model.catenary.droppers.clone(),
+            }))
+        };
+        run().transpose()
+    }
+
+    /// The configuration of window `w`: its spans, its travel on the line's time grid.
+    fn window_config(&self, w: &Window) -> Result<Config> {
+        let (first, last) = w.spans;
+        let mut c = restricted(&self.config, first, last)?;
+        let (start, _) = self.config.travel_m();
+        let step_m = self.speed_m_s * self.config.simulation.dt_s;
+        let last_offset = c.train.pantograph_offsets_m.last().map_or(0.0, |&o| o);
+        let s = &mut c.simulation;
+        s.travelling_window = None;
+        s.start_m = Some(start + w.first_step as f64 * step_m);
+        s.end_m = Some(if w.records.1 == usize::MAX {
+            self.config.travel_m().1
+        } else {
+            start + w.records.1 as f64 * step_m - last_offset
+        });
+        // The statistics of a window are not used; its evaluation window is its model's middle.
+        s.evaluation_first_span = 1;
+        s.evaluation_spans = (last - first).saturating_sub(2).max(1);
+        Ok(c)
+    }
+}
+
+/// A run of a line window after window: [`WindowedRun::run_next`] joins one window. The windows
+/// are independent models, run side by side on the rayon pool ([`OrderedJobs`]: at most one
+/// window's model per thread) and joined in order, so the records are the same for any thread
+/// count.
+#[derive(Debug)]
+pub struct WindowedRun {
+    plan: Arc<Plan>,
+    jobs: OrderedJobs<Result<WindowRecords>>,
     next: usize,
     output: RunOutput,
     droppers: Vec<Dropper>,
@@ -67,7 +141,8 @@ pub struct WindowedOutput {
 }
 
 impl WindowedRun {
-    /// Plan the windows of `config` (which has `simulation.travelling_window`) at `speed_m_s`.
+    /// Plan the windows of `config` (which has `simulation.travelling_window`) at `speed_m_s`,
+    /// to run on the current rayon pool.
     pub fn new(config: &Config, speed_m_s: f64) -> Result<WindowedRun> {
         config.validate()?;
         let w = config
@@ -98,10 +173,19 @@ impl WindowedRun {
             contact_lateral_m: vec![Vec::new(); pantographs],
             ..Default::default()
         };
-        Ok(WindowedRun {
+        let plan = Arc::new(Plan {
             config: config.clone(),
             speed_m_s,
             windows,
+        });
+        let shared = Arc::clone(&plan);
+        let jobs = OrderedJobs::new(
+            plan.windows.len(),
+            Arc::new(move |k, stop: &AtomicBool| shared.run_window(k, stop)),
+        );
+        Ok(WindowedRun {
+            plan,
+            jobs,
             next: 0,
             output,
             droppers: Vec::new(),
@@ -113,12 +197,12 @@ impl WindowedRun {
 
     /// Number of windows.
     pub fn windows(&self) -> usize {
-        self.windows.len()
+        self.plan.windows.len()
     }
 
-    /// `true` once every window has run.
+    /// `true` once every window has been joined.
     pub fn finished(&self) -> bool {
-        self.next == self.windows.len()
+        self.next == self.plan.windows.len()
     }
 
     /// Simulated time recorded so far, s.
@@ -128,25 +212,23 @@ impl WindowedRun {
 
     /// Duration of the whole run, s.
     pub fn duration_s(&self) -> f64 {
-        let (start, end) = self.config.travel_m();
-        let last = self
-            .config
-            .train
-            .pantograph_offsets_m
-            .last()
-            .map_or(0.0, |&o| o);
-        (end - (start - last)) / self.speed_m_s
+        let c = &self.plan.config;
+        let (start, end) = c.travel_m();
+        let last = c.train.pantograph_offsets_m.last().map_or(0.0, |&o| o);
+        (end - (start - last)) / self.plan.speed_m_s
     }
 
-    /// Build and run the next window and join its records.
+    /// Join the next window's records (waiting for its run; the windows after it run meanwhile).
     pub fn run_next(&mut self) -> Result<()> {
-        let Some(w) = self.windows.get(self.next).cloned() else {
+        if self.finished() {
             return Ok(());
-        };
-        let config = self.window_config(&w)?;
-        let model = Model::new(&config, self.speed_m_s)?;
-        let out = Run::new(&model)?.finish()?;
-        self.join(&w, &model, out);
+        }
+        let records = self.jobs.next().ok_or_else(|| Error::Diverged {
+            time_s: self.simulated_s(),
+            reason: format!("window {} of the travelling window was stopped", self.next),
+        })??;
+        let w = self.plan.windows[self.next].clone();
+        self.join(&w, records);
         self.next += 1;
         Ok(())
     }
@@ -156,51 +238,28 @@ impl WindowedRun {
         while !self.finished() {
             self.run_next()?;
         }
-        let mut droppers = self.droppers;
+        let mut droppers = std::mem::take(&mut self.droppers);
         for (i, d) in droppers.iter_mut().enumerate() {
             d.bar = i; // the index of the dropper's record, the bars being the windows' own
         }
         Ok(WindowedOutput {
-            output: self.output,
+            output: std::mem::take(&mut self.output),
             droppers,
-            windows: self.windows.len(),
+            windows: self.plan.windows.len(),
             largest_model_dofs: self.largest_model_dofs,
             shape_residual_n: self.shape_residual_n,
         })
     }
 
-    /// The configuration of window `w`: its spans, its travel on the line's time grid.
-    fn window_config(&self, w: &Window) -> Result<Config> {
-        let mut c = self.config.clone();
-        let (first, last) = w.spans;
-        c = restricted(&c, first, last)?;
-        let (start, _) = self.config.travel_m();
-        let step_m = self.speed_m_s * self.config.simulation.dt_s;
-        let last_offset = c.train.pantograph_offsets_m.last().map_or(0.0, |&o| o);
-        let s = &mut c.simulation;
-        s.travelling_window = None;
-        s.start_m = Some(start + w.first_step as f64 * step_m);
-        s.end_m = Some(if w.records.1 == usize::MAX {
-            self.config.travel_m().1
-        } else {
-            start + w.records.1 as f64 * step_m - last_offset
-        });
-        // The statistics of a window are not used; its evaluation window is its model's middle.
-        s.evaluation_first_span = 1;
-        s.evaluation_spans = (last - first).saturating_sub(2).max(1);
-        Ok(c)
-    }
-
     /// Append the steps window `w` records, its supports' uplift (the others at rest) and its
     /// droppers.
-    fn join(&mut self, w: &Window, model: &Model, out: RunOutput) {
+    fn join(&mut self, w: &Window, r: WindowRecords) {
         if self.head_z0_m.is_empty() {
-            self.head_z0_m = (0..model.pantographs.len())
-                .map(|p| model.head_z0_m(p))
-                .collect();
+            self.head_z0_m.clone_from(&r.head_z0_m);
         }
-        self.largest_model_dofs = self.largest_model_dofs.max(model.free_dofs());
-        self.shape_residual_n = self.shape_residual_n.max(model.catenary.shape_residual_n);
+        self.largest_model_dofs = self.largest_model_dofs.max(r.free_dofs);
+        self.shape_residual_n = self.shape_residual_n.max(r.shape_residual_n);
+        let out = r.out;
         let steps = out.time_s.len();
         let to = if w.records.1 == usize::MAX {
             steps
@@ -208,15 +267,15 @@ impl WindowedRun {
             (w.records.1 - w.first_step).min(steps)
         };
         let from = (w.records.0 - w.first_step).min(to);
-        let offset_s = w.first_step as f64 * self.config.simulation.dt_s;
+        let offset_s = w.first_step as f64 * self.plan.config.simulation.dt_s;
         let o = &mut self.output;
         o.time_s
             .extend(out.time_s[from..to].iter().map(|t| t + offset_s));
         o.iterations.extend_from_slice(&out.iterations[from..to]);
         o.slack_droppers
             .extend_from_slice(&out.slack_droppers[from..to]);
-        for p in 0..model.pantographs.len() {
-            let dz = model.head_z0_m(p) - self.head_z0_m[p];
+        for (p, z0) in r.head_z0_m.iter().enumerate() {
+            let dz = z0 - self.head_z0_m[p];
             o.position_m[p].extend_from_slice(&out.position_m[p][from..to]);
             o.contact_force_n[p].extend_from_slice(&out.contact_force_n[p][from..to]);
             o.head_displacement_m[p]
@@ -252,12 +311,7 @@ impl WindowedRun {
         }
         let (a, b) = w.droppers_m;
         let first_span = w.spans.0;
-        for (d, range) in model
-            .catenary
-            .droppers
-            .iter()
-            .zip(&out.dropper_force_range_n)
-        {
+        for (d, range) in r.droppers.iter().zip(&out.dropper_force_range_n) {
             if (a..b).contains(&d.x_m) {
                 self.droppers.push(Dropper {
                     span: d.span + first_span,
