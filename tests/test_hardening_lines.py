@@ -175,3 +175,15 @@ def test_every_error_of_these_surfaces_is_a_documented_class(run):
         with pytest.raises(PcsparkError) as info:
             call()
         assert isinstance(info.value, (ValueError, TypeError))
+
+
+def test_a_defect_fifty_km_along_the_line_runs_as_near_the_origin():
+    numerics = {"element_length_m": 1.0, "dt_s": 1e-3, "evaluation_first_span": 2, "evaluation_spans": 2}
+    runs = []
+    for start_m in (0.0, 50_000.0):
+        catenary = {"spans": 6, "start_m": start_m, "defects": [{"kind": "missing_dropper", "span": 2, "dropper": 4}]}
+        runs.append(pcspark.simulate("en50318_2018", 300.0, overrides={"catenary": catenary, "simulation": numerics}))
+    near, far = runs
+    assert far.info["window_m"] == (near.info["window_m"][0] + 50_000.0, near.info["window_m"][1] + 50_000.0)
+    for key in ("mean_n", "std_n", "max_n", "min_n"):
+        assert far.stats[0][key] == pytest.approx(near.stats[0][key], rel=1e-6, abs=1e-6)

@@ -225,12 +225,24 @@ class ContactPoints:
     active : numpy.ndarray
         Per wire and step: the point exists, i.e. the wire touches the head, or no wire does and
         this one is the nearest (the contact loss is this point's).
+    gaps_m : numpy.ndarray or None
+        Per wire and step: the head-to-wire gap the arcs saw, m (None: the contact was F > 0).
+    x_m : numpy.ndarray or None
+        Per step: the contact position, m.
+    dt_s : float or None
+        The step of the series, s.
+    speed_kmh : float or None
+        The train speed, km/h.
     """
 
     sparks: list
     arcs: list | None
     current_a: np.ndarray
     active: np.ndarray
+    gaps_m: np.ndarray | None = None
+    x_m: np.ndarray | None = None
+    dt_s: float | None = None
+    speed_kmh: float | None = None
 
     @property
     def steps(self) -> int:
@@ -369,7 +381,7 @@ def points_of_series(
                 gap_m=None if gaps_m is None else gaps_m[w], position_m=x_m, start_s=start_s, model=arc_model,
                 repetitions=r.repetitions, seed=r.seed, first_repetition=r.first_repetition, min_arc_s=min_arc_s,
             ))
-    return ContactPoints(sparks, arc_runs, fraction * current_a, active)
+    return ContactPoints(sparks, arc_runs, fraction * current_a, active, gaps_m, x_m, float(dt_s), speed_kmh)
 
 
 def line_map(

@@ -448,7 +448,7 @@ def run_case(
             r._model, force, arc_current, dt_s=dt, speed_kmh=float(full["speed_kmh"]), gap_m=gap, position_m=x,
             start_s=float(window["time_s"][0]), repetitions=r.repetitions, seed=r.seed, first_repetition=r.first_repetition, **arc_options,
         )
-        points = ContactPoints([r], [arcs], current[None, :], np.ones((1, r.steps), dtype=bool))
+        points = ContactPoints([r], [arcs], current[None, :], np.ones((1, r.steps), dtype=bool), None if gap is None else gap[None, :], x, dt, float(full["speed_kmh"]))
     arcs = points.arcs_together()
     if arcs_dir is not None:
         _write_events(arcs, case, Path(arcs_dir))
