@@ -10,6 +10,7 @@
 //! - [`spark`]: a-spot contact resistance, spot temperature, supply-voltage criterion, a-spot count
 //!   and the spark-rate kernel (paper sections 2 and 4, eq. 1–10, 15–16, Figure 13);
 //! - [`grid`]: the vehicle–grid model (AT network, CRH380BL-type EMU, T1–T10 run; section 3.2);
+//! - [`wear`]: the energies that wear wire and strip (friction, Joule heat in the contact);
 //! - [`materials`]: contact-wire alloys and pantograph strips with their sources;
 //! - [`stats`], [`random`], [`check`], [`limits`]: shared numerical helpers and size limits;
 //! - [`toml_file`]: configuration files with the key path in every error.
@@ -29,6 +30,7 @@ pub mod random;
 pub mod spark;
 pub mod stats;
 pub mod toml_file;
+pub mod wear;
 pub mod wind;
 
 pub use error::{Error, Result};

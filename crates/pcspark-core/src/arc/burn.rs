@@ -43,7 +43,7 @@ fn floor_i64(v: f64) -> i64 {
 
 /// The renewal cells of one repetition: the uniform draw of the present cell, kept while the
 /// strip is in it.
-struct Cells {
+pub(crate) struct Cells {
     stream: Stream,
     cell: i64,
     u: f64,
@@ -60,7 +60,7 @@ impl Cells {
 
     /// The uniform of cell `cell` (one hash per cell, not per step).
     #[inline]
-    fn uniform(&mut self, cell: i64) -> f64 {
+    pub(crate) fn uniform(&mut self, cell: i64) -> f64 {
         if cell != self.cell {
             self.cell = cell;
             self.u = self.stream.uniform_at(cell as u64);
@@ -104,7 +104,7 @@ impl Wave {
 
     /// Phase ψ at `tau_s`, rad.
     fn psi(&self, tau_s: f64) -> f64 {
-        self.omega * (self.start_s + tau_s) + self.phase
+        phase_at(self.omega, self.phase, self.start_s + tau_s)
     }
 
     /// Move to step `j`; true when the current crossed zero since step j − 1.
@@ -123,6 +123,12 @@ impl Wave {
         }
         !resumed && (before < 0.0) != (self.sin < 0.0)
     }
+}
+
+/// Phase ψ = ω·t + φ of the current at time `t_s`, rad.
+#[inline]
+fn phase_at(omega_rad_s: f64, phase_rad: f64, t_s: f64) -> f64 {
+    omega_rad_s * t_s + phase_rad
 }
 
 /// The multiple of π nearest to the phase `psi`: the current zero just crossed.
@@ -149,11 +155,15 @@ pub struct Plan<'a> {
 }
 
 /// The inputs resampled at one arc step.
-struct Sample {
-    contact: bool,
-    force_n: f64,
-    gap_m: f64,
-    current_rms_a: f64,
+pub(crate) struct Sample {
+    /// The strip presses on the wire.
+    pub(crate) contact: bool,
+    /// Contact force, N.
+    pub(crate) force_n: f64,
+    /// Open gap (0 while pressed), m.
+    pub(crate) gap_m: f64,
+    /// Current magnitude (RMS envelope), A.
+    pub(crate) current_rms_a: f64,
 }
 
 /// The arc burning now.
@@ -191,13 +201,32 @@ impl<'a> Plan<'a> {
         }
     }
 
+    /// Arc steps of the run.
+    pub(crate) fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// Length of one arc step, s (the series' duration over the steps).
+    pub(crate) fn step_s(&self) -> f64 {
+        self.step_s
+    }
+
+    /// The renewal cells of repetition `repetition` of the experiment seeded `seed`.
+    pub(crate) fn cells(&self, seed: u64, repetition: u64) -> Cells {
+        Cells::new(Stream::new(seed ^ CELL_DOMAIN, repetition))
+    }
+
+    /// Phase of the current at t = 0 in repetition `repetition`, rad.
+    pub(crate) fn phase_rad(&self, seed: u64, repetition: u64) -> f64 {
+        self.params
+            .phase_rad
+            .unwrap_or_else(|| TAU * Stream::new(seed ^ PHASE_DOMAIN, repetition).uniform_at(0))
+    }
+
     /// The arcs of repetition `repetition` of the experiment seeded `seed`.
     pub fn repetition(&self, seed: u64, repetition: u64) -> Vec<ArcEvent> {
-        let mut cells = Cells::new(Stream::new(seed ^ CELL_DOMAIN, repetition));
-        let phase = self
-            .params
-            .phase_rad
-            .unwrap_or_else(|| TAU * Stream::new(seed ^ PHASE_DOMAIN, repetition).uniform_at(0));
+        let mut cells = self.cells(seed, repetition);
+        let phase = self.phase_rad(seed, repetition);
         let mut wave = Wave::new(self.criterion.map_or(0.0, |c| c.omega_rad_s), phase, self);
         let mut events = Vec::new();
         let mut burning: Option<Burning> = None;
@@ -272,12 +301,19 @@ impl<'a> Plan<'a> {
         Some(((end / self.step_s - 0.5).ceil().max(0.0) as usize).min(self.steps))
     }
 
+    /// The sample k whose interval [k, k+1) holds `tau_s` after the first sample (the last
+    /// sample holds the rest).
+    #[inline]
+    pub(crate) fn interval(&self, tau_s: f64) -> usize {
+        ((tau_s * self.inv_dt) as usize).min(self.series.force_n.len() - 1)
+    }
+
     /// Force, gap and current at `tau_s` after the first sample (linear between samples, the
     /// last sample held).
-    fn sample(&self, tau_s: f64) -> Sample {
+    pub(crate) fn sample(&self, tau_s: f64) -> Sample {
         let ser = self.series;
         let q = tau_s * self.inv_dt;
-        let k = (q as usize).min(ser.force_n.len() - 1);
+        let k = self.interval(tau_s);
         let w = if k + 1 < ser.force_n.len() {
             q - k as f64
         } else {
@@ -313,6 +349,21 @@ impl<'a> Plan<'a> {
         }
     }
 
+    /// The instantaneous current at `tau_s` of a repetition whose current has phase `phase_rad`
+    /// at t = 0, A (its RMS envelope `rms_a`).
+    pub(crate) fn current_at_a(&self, rms_a: f64, phase_rad: f64, tau_s: f64) -> f64 {
+        let omega = self.criterion.map_or(0.0, |c| c.omega_rad_s);
+        let psi = phase_at(omega, phase_rad, self.series.start_s + tau_s);
+        self.current_a(rms_a, psi.sin())
+    }
+
+    /// The renewal cell under the strip at `tau_s`: cell c covers [c·ℓ_r, (c+1)·ℓ_r) of the
+    /// first sample's position plus the sliding distance v·τ.
+    #[inline]
+    pub(crate) fn cell_at(&self, tau_s: f64) -> i64 {
+        floor_i64((self.start_x_m + self.series.speed_m_s * tau_s) * self.inv_renewal)
+    }
+
     /// The instantaneous current, A: I·√2·sin ψ on AC, I on DC.
     fn current_a(&self, rms_a: f64, sin_psi: f64) -> f64 {
         if self.criterion.is_some() {
@@ -330,12 +381,11 @@ impl<'a> Plan<'a> {
         if s.force_n <= 0.0 {
             return true;
         }
-        let slid = (self.start_x_m + self.series.speed_m_s * tau_s) * self.inv_renewal;
         let p = self
             .spark
             .spots
             .cdf(self.scale * s.current_rms_a * s.current_rms_a / s.force_n);
-        cells.uniform(floor_i64(slid)) < p
+        cells.uniform(self.cell_at(tau_s)) < p
     }
 
     /// Arc length: the open gap, at least the micro-gap.

@@ -306,21 +306,7 @@ pub fn run(
     reps: Repetitions,
     n_threads: Option<usize>,
 ) -> Result<ArcRun> {
-    params.validate()?;
-    series.validate()?;
-    limits::count("repetitions", reps.count, 1, limits::MAX_REPETITIONS)?;
-    limits::count("first_repetition", reps.first, 0, u64::MAX - reps.count)?;
-    let duration = series.duration_s();
-    let steps = (duration / params.step_s).round().max(1.0);
-    limits::size(
-        "arc_step_s",
-        params.step_s,
-        "s",
-        "arc steps",
-        steps,
-        MAX_ARC_STEPS,
-    )?;
-    let plan = burn::Plan::new(params, spark, series, steps as usize);
+    let plan = plan(params, spark, series, reps)?;
     let per_rep: Vec<Vec<ArcEvent>> = in_pool(n_threads, || {
         (0..reps.count)
             .into_par_iter()
@@ -330,9 +316,33 @@ pub fn run(
     Ok(ArcRun {
         events: per_rep.into_iter().flatten().collect(),
         repetitions: reps,
-        duration_s: duration,
-        distance_m: series.speed_m_s * duration,
+        duration_s: series.duration_s(),
+        distance_m: series.speed_m_s * series.duration_s(),
     })
+}
+
+/// The validated plan of a run of `reps` over `series` on the arc model's time step (the arc
+/// steps of one repetition checked against [`MAX_ARC_STEPS`]).
+pub(crate) fn plan<'a>(
+    params: &'a ArcParameters,
+    spark: &'a SparkModel,
+    series: &'a ArcSeries<'a>,
+    reps: Repetitions,
+) -> Result<burn::Plan<'a>> {
+    params.validate()?;
+    series.validate()?;
+    limits::count("repetitions", reps.count, 1, limits::MAX_REPETITIONS)?;
+    limits::count("first_repetition", reps.first, 0, u64::MAX - reps.count)?;
+    let steps = (series.duration_s() / params.step_s).round().max(1.0);
+    limits::size(
+        "arc_step_s",
+        params.step_s,
+        "s",
+        "arc steps",
+        steps,
+        MAX_ARC_STEPS,
+    )?;
+    Ok(burn::Plan::new(params, spark, series, steps as usize))
 }
 
 #[cfg(test)]
