@@ -8,7 +8,7 @@ and catenary in electrified railway". SI units throughout; ``speed_kmh`` only at
 from __future__ import annotations
 
 from . import _core
-from . import dynamics
+from . import dynamics, wear
 from .arc import ArcModel, ArcResult
 from .dynamics import DynamicsResult, StaticResult, simulate, simulate_many, static_analysis
 from .errors import ConfigError, ParameterError, PcsparkError, ShapeError, SimulationError
@@ -58,5 +58,6 @@ __all__ = [
     "voltage_margin",
     "wire_material",
     "wire_materials",
+    "wear",
     "__version__",
 ]

@@ -135,3 +135,25 @@ def buffeting_force(
     drag_coefficient: float,
     lift_coefficient: float,
 ) -> tuple[float, float]: ...
+
+def wear_defaults() -> dict: ...
+def wear_energies(
+    spark: SparkModel,
+    arc: ArcModel,
+    force_n: npt.NDArray[np.float64],
+    current_a: npt.NDArray[np.float64],
+    gap_m: npt.NDArray[np.float64] | None,
+    position_m: npt.NDArray[np.float64] | None,
+    arc_repetition: npt.NDArray[np.uint64],
+    arc_start_s: npt.NDArray[np.float64],
+    arc_duration_s: npt.NDArray[np.float64],
+    *,
+    start_s: float,
+    dt_s: float,
+    speed_m_s: float,
+    seed: int,
+    first: int,
+    count: int,
+    friction_coefficient: float,
+    n_threads: int | None = None,
+) -> dict: ...

@@ -79,7 +79,7 @@ class LineMap:
         rows = self.bins.filter((pl.col("steps") > 0) & (pl.col("in_window") | (not window_only)))
         top = rows.sort(by, descending=True, maintain_order=True).head(n)
         what = [self.at(a, b) for a, b in zip(top["x_start_m"], top["x_end_m"])]
-        keep = [c for c in ("eta", "nq_pct", "arc_energy_j") if c in top.columns]
+        keep = [c for c in ("eta", "nq_pct", "arc_energy_j") if c in top.columns] + ([by] if by not in ("eta", "nq_pct", "arc_energy_j") else [])
         return top.select("x_start_m", "x_end_m", *keep).insert_column(2, pl.Series("what", what, dtype=pl.Utf8))
 
     def per_km(self) -> pl.DataFrame:
@@ -295,6 +295,7 @@ def line_map(
     bin_m: float = 5.0,
     pantograph: int = 0,
     features: pl.DataFrame | None = None,
+    wear: dict | None = None,
 ) -> LineMap:
     """Sparks (and arcs) per bin of position along the line.
 
@@ -315,6 +316,11 @@ def line_map(
         Which pantograph of the run.
     features : polars.DataFrame, optional
         :func:`line_features` of the run's catenary, shown in :meth:`LineMap.worst`.
+    wear : dict, optional
+        Also the energies that wear wire and strip per bin (:func:`pcspark.wear.line_columns`:
+        ``friction_j``, ``joule_j``, ``arc_j`` per repetition and per km of travel, and with
+        ``wire``/``strip`` coefficients the wear), with these options
+        (``friction_coefficient``, ``wire``, ``strip``, ``arc_wire_fraction``); needs the arcs.
 
     Returns
     -------
@@ -328,12 +334,7 @@ def line_map(
     if spark.steps > x.size:
         raise ShapeError(f"spark has {spark.steps} steps but the run records {x.size} for pantograph {pantograph}")
     x = finite_series("x_m", x[: spark.steps], "m")
-    extent = float(x.max() - x.min())
-    if extent / bin_m > MAX_BINS:
-        raise ParameterError(f"bin_m = {bin_m} m is out of range: allowed [{extent / MAX_BINS:.3g}, inf) m for the run's {extent:.0f} m ({MAX_BINS} bins at most)")
-    first = math.floor(x.min() / bin_m)
-    index = np.floor(x / bin_m).astype(np.int64) - first
-    n_bins = int(index.max()) + 1
+    first, index, n_bins = bin_index(x, bin_m)
     steps = np.bincount(index, minlength=n_bins)
     counts = points.spark_counts()
     sparks = np.bincount(index, weights=counts, minlength=n_bins)
@@ -351,7 +352,23 @@ def line_map(
     if points.arcs is not None:
         parts = [_arc_bins(a, first, bin_m, n_bins, steps, float(dynamics.info["dt_s"])) for a in points.arcs]
         columns.update({k: sum(p[k] for p in parts) for k in parts[0]})
+    if wear is not None:
+        from .wear import line_columns
+
+        columns.update(line_columns(dynamics, points, pantograph=pantograph, index=index, first=first, bin_m=bin_m, n_bins=n_bins, steps=steps, **wear))
     return LineMap(pl.DataFrame(columns), features if features is not None else pl.DataFrame(schema=_FEATURE_SCHEMA), reps)
+
+
+def bin_index(x_m: np.ndarray, bin_m: float) -> tuple[int, np.ndarray, int]:
+    """The bins of width ``bin_m`` covering positions ``x_m`` (m): the first bin's number
+    (bin b covers [b·bin_m, (b+1)·bin_m)), each position's bin counted from it, and the number
+    of bins (at most :data:`MAX_BINS`)."""
+    extent = float(x_m.max() - x_m.min())
+    if extent / bin_m > MAX_BINS:
+        raise ParameterError(f"bin_m = {bin_m} m is out of range: allowed [{extent / MAX_BINS:.3g}, inf) m for the run's {extent:.0f} m ({MAX_BINS} bins at most)")
+    first = math.floor(x_m.min() / bin_m)
+    index = np.floor(x_m / bin_m).astype(np.int64) - first
+    return first, index, int(index.max()) + 1
 
 
 def _arc_bins(arcs: ArcResult, first: int, bin_m: float, n_bins: int, steps: np.ndarray, dt_s: float) -> dict:
@@ -367,4 +384,4 @@ def _arc_bins(arcs: ArcResult, first: int, bin_m: float, n_bins: int, steps: np.
     }
 
 
-__all__ = ["OUT_OF_REACH_GAP_M", "SURVEY_FAULT_M", "ContactPoints", "LineMap", "contact_points", "line_features", "line_map"]
+__all__ = ["OUT_OF_REACH_GAP_M", "SURVEY_FAULT_M", "ContactPoints", "LineMap", "bin_index", "contact_points", "line_features", "line_map"]

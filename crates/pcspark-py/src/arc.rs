@@ -11,7 +11,14 @@ use pyo3::types::PyDict;
 
 /// The arc model's parameters (`pcspark_core::arc::ArcParameters`), validated on construction.
 #[pyclass(name = "ArcModel", module = "pcspark._core", frozen)]
-struct PyArcModel(ArcParameters);
+pub struct PyArcModel(ArcParameters);
+
+impl PyArcModel {
+    /// The core parameters.
+    pub fn parameters(&self) -> &ArcParameters {
+        &self.0
+    }
+}
 
 #[pymethods]
 impl PyArcModel {

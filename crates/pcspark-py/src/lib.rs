@@ -6,6 +6,7 @@ mod dynamics;
 mod errors;
 mod grid;
 mod spark;
+mod wear;
 mod wind;
 
 use pcspark_core::limits as l;
@@ -41,5 +42,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     wind::register(m)?;
     grid::register(m)?;
     dynamics::register(m)?;
+    wear::register(m)?;
     Ok(())
 }
