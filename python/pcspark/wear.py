@@ -27,7 +27,7 @@ import numpy as np
 import polars as pl
 
 from . import _core
-from ._arrays import integer, limit, positive, real, series
+from ._arrays import finite_series, integer, limit, positive, real, series
 from .arc import ArcModel, ArcResult
 from .errors import ParameterError, ShapeError
 
@@ -154,7 +154,7 @@ def energies(
     position_m=None,
     start_s: float = 0.0,
     model: ArcModel | None = None,
-    bin_m: float = DEFAULT_BIN_M,
+    bin_m: float | None = DEFAULT_BIN_M,
     n_threads: int | None = None,
 ) -> pl.DataFrame:
     """The three energies that wear wire and strip, of a spark-rate result's series.
@@ -177,15 +177,16 @@ def energies(
         As :meth:`pcspark.SparkRateResult.arcs`.
     model : ArcModel, optional
         Arc parameters when ``arcs`` is None.
-    bin_m : float, default 5.0
-        Bin width along the line, m, when ``position_m`` is given.
+    bin_m : float or None, default 5.0
+        Bin width along the line, m, when ``position_m`` is given (None: one row for the whole
+        series).
     n_threads : int, optional
         Worker threads (results do not depend on it).
 
     Returns
     -------
     polars.DataFrame
-        Without positions one row; with them one row per bin of position (``x_start_m``,
+        Without positions (or bins) one row; with them one row per bin of position (``x_start_m``,
         ``x_end_m``). Columns ``distance_km`` (strip travel, in the bin), ``friction_j``,
         ``joule_j``, ``arc_j`` (J per repetition; each arc in the bin where it ignited) and
         ``friction_j_per_km``, ``joule_j_per_km``, ``arc_j_per_km`` (the same per km of travel;
@@ -195,7 +196,7 @@ def energies(
         arcs = spark.arcs(dt_s=dt_s, speed_kmh=speed_kmh, gap_m=gap_m, position_m=position_m, start_s=start_s, model=model, n_threads=n_threads)
     raw = sample_energies(spark, arcs, dt_s=dt_s, speed_kmh=speed_kmh, friction_coefficient=friction_coefficient, gap_m=gap_m, position_m=position_m, start_s=start_s, n_threads=n_threads)
     km_per_sample = float(dt_s) * float(speed_kmh) / 3.6 / 1e3
-    if position_m is None:
+    if position_m is None or bin_m is None:
         arc_j = float(arcs.events["energy_j"].sum()) / arcs.repetitions
         row = {"distance_km": [raw["distance_m"] / 1e3], "friction_j": [float(raw["friction_j"].sum())], "joule_j": [float(raw["joule_j"].sum())], "arc_j": [arc_j]}
         return _per_km(pl.DataFrame(row))
@@ -396,7 +397,7 @@ def fit(energies: pl.DataFrame, measured, *, arc_share: float = 1.0) -> WearFit:
     if not 0.0 < share <= 1.0:
         raise ParameterError(f"arc_share = {share} is out of range: allowed (0, 1]")
     a = energies.select(ENERGY_COLUMNS).cast(pl.Float64).to_numpy() * np.array([1.0, 1.0, share])
-    y = series("measured", measured)
+    y = finite_series("measured", measured)
     rows = a.shape[0]
     if y.size != rows:
         raise ShapeError(f"measured has {y.size} values but energies has {rows} rows")

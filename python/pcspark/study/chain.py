@@ -38,6 +38,7 @@ from ..dynamics import LineGeometry, config_text, line_geometry, simulate_many
 from ..errors import ConfigError
 from ..arc import ArcModel, ArcResult, run_arcs
 from ..spark import SpotCounts, spark_rate
+from .. import wear
 from .schema import CASE_KEYS, validate_case, with_defaults
 from .store import case_key
 from .tables import rescale_force
@@ -343,6 +344,19 @@ def _write_events(arcs: ArcResult, case: dict, arcs_dir: Path) -> None:
     os.replace(path.with_suffix(f".tmp{os.getpid()}"), path)
 
 
+def _wear(case: dict, spark, arcs: ArcResult, dt_s: float, gap, x, start_s: float) -> dict:
+    """The energies that wear wire and strip per km of travel (:func:`pcspark.wear.energies`) and,
+    with the case's coefficients, the wear (:func:`pcspark.wear.wear_rates`)."""
+    table = wear.energies(
+        spark, arcs, dt_s=dt_s, speed_kmh=float(case["speed_kmh"]), friction_coefficient=float(case["friction_coefficient"]),
+        gap_m=gap, position_m=x, start_s=start_s, bin_m=None,
+    )
+    table = wear.wear_rates(
+        table.select(wear.ENERGY_COLUMNS), wire=case["wire_wear"], strip=case["strip_wear"], arc_wire_fraction=float(case["arc_wire_fraction"])
+    )
+    return {c: float(table[c][0]) for c in table.columns}
+
+
 def run_case(case: dict, cache_dir: str | Path | None = None, arcs_dir: str | Path | None = None) -> dict:
     """Run one case of the chain: dynamics → F(k), x(k); current I(k); spark kernel; arc model.
 
@@ -390,6 +404,7 @@ def run_case(case: dict, cache_dir: str | Path | None = None, arcs_dir: str | Pa
     )
     if arcs_dir is not None:
         _write_events(arcs, case, Path(arcs_dir))
+    worn = _wear(full, r, arcs, dt, gap, x, float(window["time_s"][0]))
     line = case_line(full)
     bins = int(full["location_bins"])
     loc = location_map(x, sparks, r.repetitions, line, bins)
@@ -414,6 +429,7 @@ def run_case(case: dict, cache_dir: str | Path | None = None, arcs_dir: str | Pa
         **{k: float(a[k]) for k in ARC_COLUMNS},
         "nq_limit_pct": NQ_LIMIT_AC_PCT,
         "nq_verdict": "pass" if nq <= NQ_LIMIT_AC_PCT else "fail",
+        **worn,
         "location_eta": [float(v) for v in loc],
         "location_arc_energy_j": [float(v) for v in energy_map(arcs, line, bins)],
         "dynamics_key": dynamics_key(full),

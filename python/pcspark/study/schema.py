@@ -76,6 +76,10 @@ CASE_KEYS: dict[str, Key] = {
     "location_bins": Key((int,), 60, False, "bins of the spark location map per span"),
     "min_arc_s": Key(_NUMBER, 0.005, False, "shortest arc counted in NQ, s (EN 50317; see docs/reproduction.md)"),
     "arc": Key((dict,), None, False, "arc-model parameters: pcspark.ArcModel keywords (e.g. {step_s = 1e-5, voltage_model = 'static'})"),
+    "friction_coefficient": Key(_NUMBER, 0.22, False, "friction coefficient μ_f of strip on wire (He et al. 1998: 0.20–0.24 for Cu on Cu–C), docs/wear.md"),
+    "arc_wire_fraction": Key(_NUMBER, 0.5, False, "share of the arc's heat taken up by the contact wire (an assumption), docs/wear.md"),
+    "wire_wear": Key((dict,), None, False, "contact-wire wear-law coefficients {k_friction, k_joule, k_arc}, mm²·m/J (user input: none is public)"),
+    "strip_wear": Key((dict,), None, False, "strip wear-law coefficients {k_friction, k_joule, k_arc}, mm/J (user input: none is public)"),
 }
 
 CURRENT_KINDS = ("rms", "instantaneous")
@@ -129,6 +133,17 @@ def _check_names(path: str, name: str, value) -> None:
             ArcModel(**value)
         except (ValueError, TypeError) as exc:
             raise ConfigError(f"{path}: {exc}") from None
+    if name in ("wire_wear", "strip_wear"):
+        from ..wear import WearCoefficients
+
+        try:
+            WearCoefficients.of(value, name)
+        except (ValueError, TypeError) as exc:
+            raise ConfigError(f"{path}: {exc}") from None
+    if name == "friction_coefficient" and not 0.0 <= value <= 2.0:
+        raise ConfigError(f"{path} = {value!r}: allowed [0, 2]")
+    if name == "arc_wire_fraction" and not 0.0 <= value <= 1.0:
+        raise ConfigError(f"{path} = {value!r}: allowed [0, 1]")
     if name == "current_kind" and value not in CURRENT_KINDS:
         raise ConfigError(f"{path} = {value!r}: allowed {', '.join(CURRENT_KINDS)}")
     if name == "series_fit" and value not in SERIES_FITS:

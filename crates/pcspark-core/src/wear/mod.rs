@@ -156,14 +156,10 @@ fn burning_steps(
                 "-",
             ));
         }
+        // Within the run, to the rounding of a sum of arc steps (half a step).
         check::within(&name("start_s"), a.start_s, series.start_s, end_s, "s")?;
-        check::within(
-            &name("duration_s"),
-            a.duration_s,
-            0.0,
-            series.duration_s(),
-            "s",
-        )?;
+        let longest = series.duration_s() + 0.5 * h;
+        check::within(&name("duration_s"), a.duration_s, 0.0, longest, "s")?;
         let j0 = ((a.start_s - series.start_s) / h).round() as usize;
         let j1 = (j0 + (a.duration_s / h).round() as usize).min(plan.steps());
         out[(a.repetition - reps.first) as usize].push((j0, j1));

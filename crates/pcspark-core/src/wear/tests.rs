@@ -253,6 +253,19 @@ fn bad_input_is_rejected_naming_the_parameter() {
     assert!(err(&ok, &[arc(2, 0.0, 1e-3)]).contains("arcs.repetition[0]"));
     assert!(err(&ok, &[arc(0, 0.0, 1e-3), arc(1, f64::NAN, 1e-3)]).contains("arcs.start_s[1]"));
     assert!(err(&ok, &[arc(0, 0.0, 1.0)]).contains("arcs.duration_s[0]"));
+    // The arc model's sum of steps may pass the run's duration by rounding.
+    assert!(
+        energies(
+            &ok,
+            &p,
+            &s,
+            &ser,
+            reps(1),
+            &[arc(0, 0.0, 5e-3 + 1e-15)],
+            None
+        )
+        .is_ok()
+    );
     let short = vec![300.0; 9];
     let bad = series(5e-4, &force, &short);
     let e = energies(&ok, &p, &s, &bad, reps(1), &[], None).unwrap_err();
