@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 import pcspark
 from pcspark import wear
+from pcspark.linemap import line_map
 from pcspark.errors import ParameterError, ShapeError
 
 DT = 5e-4
@@ -62,14 +63,14 @@ def test_the_arc_energy_is_the_arc_tables_and_the_bins_add_up(run):
 def test_the_line_map_carries_the_energies_per_bin(run):
     r, spark, arcs, kw = run
     coefficients = {"k_friction": 1e-9, "k_joule": 2e-8, "k_arc": 3e-8}
-    m = pcspark.linemap.line_map(r, spark, arcs, bin_m=5.0, wear={"wire": coefficients})
+    m = line_map(r, spark, arcs, bin_m=5.0, wear={"wire": coefficients})
     direct = wear.energies(spark, arcs, **kw, bin_m=5.0)
     for c in ("friction_j", "joule_j", "arc_j", "friction_j_per_km", "joule_j_per_km", "arc_j_per_km"):
         np.testing.assert_allclose(m.bins[c].to_numpy(), direct[c].to_numpy(), rtol=1e-12, err_msg=c)
     worst = m.worst(3, by="wire_wear_mm2_per_100k_passes")
     assert worst["wire_wear_mm2_per_100k_passes"][0] == m.bins.filter(pl.col("in_window"))["wire_wear_mm2_per_100k_passes"].max()
     with pytest.raises(ParameterError, match="needs the arcs"):
-        pcspark.linemap.line_map(r, spark, bin_m=5.0, wear={})
+        line_map(r, spark, bin_m=5.0, wear={})
 
 
 def test_energies_converge_in_the_dynamics_step():
@@ -215,3 +216,14 @@ def test_the_fit_either_answers_finite_non_negative_coefficients_or_refuses(rows
         return
     values = [f.k_friction, f.k_joule, f.k_arc, f.se_friction, f.se_joule, f.se_arc, f.residual_rms]
     assert all(np.isfinite(values)) and min(values[:3]) >= 0.0
+
+
+def test_the_wear_map_figure_draws_energies_and_wear(run):
+    from pcspark.plot import wear_map_figure
+
+    r, spark, arcs, _ = run
+    m = line_map(r, spark, arcs, bin_m=5.0, wear={"wire": {"k_friction": 1e-9, "k_joule": 2e-8, "k_arc": 3e-8}})
+    fig = wear_map_figure(m, label="test")
+    assert len(fig.axes) == 2 and len(fig.axes[0].patches) == 3 * m.bins.height
+    with pytest.raises(ParameterError, match="no wear energies"):
+        wear_map_figure(line_map(r, spark, arcs, bin_m=5.0))

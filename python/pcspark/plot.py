@@ -412,3 +412,57 @@ def line_map_figure(line_map, *, label: str = ""):
 
 
 __all__ += ["line_map_figure"]
+
+
+def wear_map_figure(line_map, *, label: str = ""):
+    """The energies that wear wire and strip along the line: per bin, friction work, Joule heat
+    and arc energy per km of travel stacked (a line map made with ``wear=``), and, when the map
+    has wear coefficients, the contact wire's section loss per 10⁵ passes; the line's features
+    marked and the bins outside the evaluation window greyed.
+
+    Parameters
+    ----------
+    line_map : pcspark.linemap.LineMap
+        From :func:`pcspark.linemap.line_map` with ``wear=``.
+    label : str, optional
+        Added to the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from .linemap import LineMap
+    from .wear import ENERGY_COLUMNS, WEAR_COLUMNS
+
+    line_map = _instance("line_map", line_map, LineMap)
+    label = text("label", label)
+    b = line_map.bins
+    if not set(ENERGY_COLUMNS) <= set(b.columns):
+        raise ParameterError("line_map has no wear energies: make it with line_map(..., wear={...})")
+    worn = WEAR_COLUMNS[0] in b.columns
+    fig, axes = plt.subplots(2 if worn else 1, 1, figsize=(9, 5.5 if worn else 3.5), sharex=True, squeeze=False)
+    x0, width = b["x_start_m"].to_numpy(), float(b["x_end_m"][0] - b["x_start_m"][0])
+    alpha = np.where(b["in_window"].to_numpy(), 1.0, 0.3)
+    bottom = np.zeros(b.height)
+    for column, colour in zip(ENERGY_COLUMNS, ("tab:blue", "tab:orange", "tab:red")):
+        y = b[column].to_numpy() / 1e3
+        for a in (1.0, 0.3):
+            m = alpha == a
+            axes[0, 0].bar(x0[m] + width / 2, y[m], width=width * 0.95, bottom=bottom[m], color=colour, alpha=a,
+                           label=column.replace("_j_per_km", "") if a == 1.0 else None)
+        bottom += y
+    axes[0, 0].set_ylabel("energy (kJ per km of travel)")
+    axes[0, 0].legend(fontsize=7, loc="upper right", ncol=3)
+    if worn:
+        axes[1, 0].bar(x0 + width / 2, b[WEAR_COLUMNS[0]].to_numpy(), width=width * 0.95, color=np.where(alpha == 1.0, "tab:brown", "lightgray"))
+        axes[1, 0].set_ylabel("wire section loss\n(mm² per 10⁵ passes)")
+    for ax in axes[:, 0]:
+        for x, kind in zip(line_map.features["x_m"], line_map.features["kind"]):
+            ax.axvline(x, **_FEATURE_STYLE.get(kind, {"color": "tab:purple", "ls": "--", "lw": 1.0}))
+    axes[0, 0].set_title(f"Wear energies along the line {label}".strip())
+    axes[-1, 0].set_xlabel("position along the line (m)")
+    fig.tight_layout()
+    return fig
+
+
+__all__ += ["wear_map_figure"]
