@@ -41,6 +41,7 @@ nav:
   - Theory and modelling choices:
       - Spark model: model.md
       - Pantograph–catenary dynamics: dynamics.md
+      - Wear of wire and strips: wear.md
       - Vehicle–grid model: grid.md
       - Studies at scale: studies.md
   - Validation: validation.md
@@ -52,6 +53,7 @@ nav:
       - pcspark.dynamics: api/dynamics.md
       - pcspark.survey: api/survey.md
       - pcspark.linemap: api/linemap.md
+      - pcspark.wear: api/wear.md
       - pcspark.wind: api/wind.md
       - pcspark.grid: api/grid.md
       - pcspark.materials: api/materials.md
