@@ -15,6 +15,9 @@ spark location map, NQ.
   force, head-to-wire gap and current with the same seed and repetitions: arcs per repetition and
   per km, arc energy per km, durations, peak voltage and NQ = Σ durations of the arcs of at least
   ``min_arc_s`` / total time (EN 50317 / EN 50367), with the EN 50367 AC limit as a verdict.
+- **Wear.** The energies that wear wire and strip per km of travel (:mod:`pcspark.wear`: friction
+  work, Joule heat in the contact, arc energy) on the same series, cells and arcs, and with the
+  ``wire_wear`` / ``strip_wear`` coefficients the wear.
 - **Location map.** η per bin of the position within the span, folded over the evaluated spans
   (the bins sum to η), and the arc energy started in each bin (J per repetition).
 - **Cache.** Dynamics runs are stored under ``cache_dir`` by :func:`dynamics_key`, the hash of the
@@ -377,7 +380,9 @@ def run_case(case: dict, cache_dir: str | Path | None = None, arcs_dir: str | Pa
         ``eta`` with ``eta_ci_low``/``eta_ci_high`` and ``expected_eta``, the arc columns
         :data:`ARC_COLUMNS` (``arcs`` and ``counted_arcs`` per repetition, ``nq_pct`` (%) with
         its limit and verdict, ``arcs_per_km``, ``arc_energy_j_per_km`` (J/km),
-        ``mean_arc_ms``/``max_arc_ms`` (ms), ``arc_peak_voltage_v`` (V)), ``location_eta`` (η per
+        ``mean_arc_ms``/``max_arc_ms`` (ms), ``arc_peak_voltage_v`` (V)), ``friction_j_per_km``,
+        ``joule_j_per_km``, ``arc_j_per_km`` (J/km) and with coefficients
+        ``wire_wear_mm2_per_100k_passes``, ``strip_wear_mm_per_10k_km``, ``location_eta`` (η per
         bin of the position in the span), ``location_arc_energy_j`` (arc energy per bin, J per
         repetition), ``dynamics_key``, ``wall_s`` (s).
     """
