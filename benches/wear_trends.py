@@ -15,7 +15,6 @@ import argparse
 import tempfile
 
 import numpy as np
-
 from pcspark.study.chain import run_case
 from pcspark.wear import ENERGY_COLUMNS
 

@@ -3,15 +3,14 @@ convergence on a dynamics run, the fit's recovery and refusals, the wear law, th
 the chain's trends (the core's own checks are in crates/pcspark-core/src/wear)."""
 
 import numpy as np
+import pcspark
 import polars as pl
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-
-import pcspark
 from pcspark import wear
-from pcspark.linemap import line_map
 from pcspark.errors import ParameterError, ShapeError
+from pcspark.linemap import line_map
 
 DT = 5e-4
 SPEED_KMH = 300.0
@@ -41,7 +40,7 @@ def run():
     r = pcspark.simulate("en50318_2018", SPEED_KMH, overrides={"catenary": {"spans": 6}, "simulation": {"element_length_m": 1.0, "dt_s": 1e-3, "evaluation_first_span": 2, "evaluation_spans": 2}})
     c = r.contact_total.filter(pl.col("pantograph") == 0)
     spark = pcspark.spark_rate(c["force_n"].to_numpy(), np.full(c.height, 600.0), repetitions=20, seed=1)
-    kw = dict(dt_s=r.info["dt_s"], speed_kmh=SPEED_KMH, gap_m=c["gap_m"].to_numpy(), position_m=c["x_m"].to_numpy())
+    kw = {"dt_s": r.info["dt_s"], "speed_kmh": SPEED_KMH, "gap_m": c["gap_m"].to_numpy(), "position_m": c["x_m"].to_numpy()}
     arcs = spark.arcs(**kw)
     return r, spark, arcs, kw
 
@@ -181,8 +180,8 @@ def test_trends_on_the_chain(tmp_path):
     from pcspark.study.chain import run_case
 
     base = {"irregularity_amplitude_m": 0.001, "repetitions": 20, "seed": 1, "current": 300.0}
-    row = lambda **kw: run_case({**base, **kw}, cache_dir=tmp_path)  # noqa: E731
-    uplift = lambda u: {"dynamics_overrides": {"pantograph": {"static_uplift_n": u}}}  # noqa: E731
+    row = lambda **kw: run_case({**base, **kw}, cache_dir=tmp_path)
+    uplift = lambda u: {"dynamics_overrides": {"pantograph": {"static_uplift_n": u}}}
     rows = [row(**uplift(u)) for u in (80.0, 140.0, 200.0)]
     cols = {c: np.array([r[c] for r in rows]) for c in wear.ENERGY_COLUMNS}
     assert np.all(np.diff(cols["friction_j_per_km"]) > 0), cols

@@ -85,12 +85,6 @@ class WearCoefficients:
         return self.k_friction * friction + self.k_joule * joule + self.k_arc * arc_share_j
 
 
-def _arc_model(arcs: ArcResult | None, model: ArcModel | None) -> ArcModel:
-    if arcs is not None:
-        return arcs.model
-    return ArcModel() if model is None else model
-
-
 def sample_energies(
     spark,
     arcs: ArcResult,
@@ -216,7 +210,7 @@ def bin_energies(raw: dict, arcs: ArcResult, index: np.ndarray, first: int, bin_
     (:func:`sample_energies`) by their bin ``index``, each arc in the bin where it ignited."""
     from .linemap import _arc_bins
 
-    per = lambda v: np.bincount(index, weights=v[: index.size], minlength=n_bins)  # noqa: E731
+    per = lambda v: np.bincount(index, weights=v[: index.size], minlength=n_bins)
     steps = np.bincount(index, minlength=n_bins)
     arc = _arc_bins(arcs, first, bin_m, n_bins, steps, 1.0)["arc_energy_j"]
     return {"friction_j": per(raw["friction_j"]), "joule_j": per(raw["joule_j"]), "arc_j": arc}
@@ -253,7 +247,7 @@ def line_columns(dynamics, points, *, pantograph: int, index: np.ndarray, first:
     dt, speed_kmh = float(dynamics.info["dt_s"]), 3.6 * float(dynamics.info["speed_m_s"])
     cols = {"friction_j": 0.0, "joule_j": 0.0, "arc_j": 0.0}
     for spark, arcs, gap in zip(points.sparks, points.arcs, gaps):
-        raw = sample_energies(spark, arcs, dt_s=dt, speed_kmh=speed_kmh, friction_coefficient=mu_f, gap_m=gap, position_m=x, start_s=float(total["time_s"][0]))
+        raw = sample_energies(spark, arcs, dt_s=dt, speed_kmh=speed_kmh, friction_coefficient=mu_f, gap_m=gap, position_m=x)
         for c, v in bin_energies(raw, arcs, index, first, bin_m, n_bins).items():
             cols[c] = cols[c] + v
     table = _per_km(pl.DataFrame({"distance_km": steps * dt * speed_kmh / 3.6 / 1e3, **cols}))
