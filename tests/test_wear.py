@@ -68,6 +68,13 @@ def test_the_line_map_carries_the_energies_per_bin(run):
         np.testing.assert_allclose(m.bins[c].to_numpy(), direct[c].to_numpy(), rtol=1e-12, err_msg=c)
     worst = m.worst(3, by="wire_wear_mm2_per_100k_passes")
     assert worst["wire_wear_mm2_per_100k_passes"][0] == m.bins.filter(pl.col("in_window"))["wire_wear_mm2_per_100k_passes"].max()
+    limited = line_map(r, spark, arcs, bin_m=5.0, wear={"wire": coefficients, "section_mm2": 120.0, "limit_mm2": 96.0})
+    worn = limited.bins.filter(pl.col("wire_wear_mm2_per_100k_passes") > 0.0)
+    np.testing.assert_allclose(worn["passes_until_limit"].to_numpy(), 24.0 / (worn["wire_wear_mm2_per_100k_passes"].to_numpy() / 1e5), rtol=1e-12)
+    with pytest.raises(ParameterError, match="together"):
+        line_map(r, spark, arcs, bin_m=5.0, wear={"section_mm2": 120.0, "limit_mm2": 96.0})
+    with pytest.raises(ParameterError, match="unknown option"):
+        line_map(r, spark, arcs, bin_m=5.0, wear={"frictoin_coefficient": 0.3})
     with pytest.raises(ParameterError, match="needs the arcs"):
         line_map(r, spark, bin_m=5.0, wear={})
 

@@ -229,14 +229,19 @@ def line_columns(dynamics, points, *, pantograph: int, index: np.ndarray, first:
     (:func:`pcspark.linemap.line_map` with ``wear=``): per contact point of ``points``
     (:class:`pcspark.linemap.ContactPoints`), summed per bin.
 
-    ``options``: ``friction_coefficient``, and for :func:`wear_rates` ``wire``, ``strip``,
-    ``arc_wire_fraction``.
+    ``options``: ``friction_coefficient``; for :func:`wear_rates` ``wire``, ``strip``,
+    ``arc_wire_fraction``; with ``wire``, ``section_mm2`` and ``limit_mm2`` for
+    :func:`passes_until` (column ``passes_until_limit``).
     """
     from .linemap import _wire_gaps
 
-    unknown = set(options) - {"friction_coefficient", "wire", "strip", "arc_wire_fraction"}
+    known = ("arc_wire_fraction", "friction_coefficient", "limit_mm2", "section_mm2", "strip", "wire")
+    unknown = set(options) - set(known)
     if unknown:
-        raise ParameterError(f"wear: unknown option(s) {', '.join(sorted(unknown))}; known: arc_wire_fraction, friction_coefficient, strip, wire")
+        raise ParameterError(f"wear: unknown option(s) {', '.join(sorted(map(str, unknown)))}; known: {', '.join(known)}")
+    passes = [k for k in ("section_mm2", "limit_mm2") if k in options]
+    if passes and (len(passes) < 2 or options.get("wire") is None):
+        raise ParameterError("wear: passes until a section limit need wire, section_mm2 and limit_mm2 together")
     if points.arcs is None:
         raise ParameterError("wear needs the arcs: give line_map the arcs (or contact_points(..., arcs=True))")
     mu_f = options.get("friction_coefficient", DEFAULT_FRICTION_COEFFICIENT)
@@ -252,7 +257,10 @@ def line_columns(dynamics, points, *, pantograph: int, index: np.ndarray, first:
             cols[c] = cols[c] + v
     table = _per_km(pl.DataFrame({"distance_km": steps * dt * speed_kmh / 3.6 / 1e3, **cols}))
     table = wear_rates(table, wire=options.get("wire"), strip=options.get("strip"), arc_wire_fraction=options.get("arc_wire_fraction", DEFAULT_ARC_WIRE_FRACTION))
-    return {c: table[c].to_numpy() for c in table.columns if c != "distance_km"}
+    out = {c: table[c].to_numpy() for c in table.columns if c != "distance_km"}
+    if passes:
+        out["passes_until_limit"] = passes_until(out[WEAR_COLUMNS[0]], section_mm2=options["section_mm2"], limit_mm2=options["limit_mm2"])
+    return out
 
 
 def wear_rates(
