@@ -134,15 +134,16 @@ fn friction(plan: &Plan<'_>, series: &ArcSeries<'_>, mu_f: f64) -> Vec<f64> {
     out
 }
 
-/// The arc steps [j0, j1) during which each repetition's arcs burn, per repetition (in order),
-/// after checking every interval.
+/// The arc steps [j0, j1) during which the arcs burn, as (repetition, j0, j1) sorted by
+/// repetition and then by step, after checking every interval (one entry per arc: no
+/// allocation per repetition).
 fn burning_steps(
     plan: &Plan<'_>,
     series: &ArcSeries<'_>,
     reps: Repetitions,
     arcs: &[BurningInterval],
-) -> Result<Vec<Vec<(usize, usize)>>> {
-    let mut out = vec![Vec::new(); reps.count as usize];
+) -> Result<Vec<(u64, usize, usize)>> {
+    let mut out = Vec::with_capacity(arcs.len());
     let h = plan.step_s();
     let end_s = series.start_s + series.duration_s();
     for (e, a) in arcs.iter().enumerate() {
@@ -162,11 +163,9 @@ fn burning_steps(
         check::within(&name("duration_s"), a.duration_s, 0.0, longest, "s")?;
         let j0 = ((a.start_s - series.start_s) / h).round() as usize;
         let j1 = (j0 + (a.duration_s / h).round() as usize).min(plan.steps());
-        out[(a.repetition - reps.first) as usize].push((j0, j1));
+        out.push((a.repetition, j0, j1));
     }
-    for r in &mut out {
-        r.sort_unstable();
-    }
+    out.sort_unstable();
     Ok(out)
 }
 
@@ -177,7 +176,7 @@ fn mean_joule(
     spark: &SparkModel,
     series: &ArcSeries<'_>,
     reps: Repetitions,
-    burning: &[Vec<(usize, usize)>],
+    burning: &[(u64, usize, usize)],
 ) -> Vec<f64> {
     let mut total = vec![0.0; series.force_n.len()];
     for batch in (0..reps.count).step_by(BATCH as usize) {
@@ -190,7 +189,7 @@ fn mean_joule(
                     series,
                     reps.seed,
                     reps.first + r,
-                    &burning[r as usize],
+                    of_repetition(burning, reps.first + r),
                 )
             })
             .collect();
@@ -203,6 +202,13 @@ fn mean_joule(
     total
 }
 
+/// The entries of `burning` of repetition `repetition`.
+fn of_repetition(burning: &[(u64, usize, usize)], repetition: u64) -> &[(u64, usize, usize)] {
+    let lo = burning.partition_point(|b| b.0 < repetition);
+    let hi = burning.partition_point(|b| b.0 <= repetition);
+    &burning[lo..hi]
+}
+
 /// W_J = i² R_c(F, n) h per arc step of one repetition, pressed and outside its arcs
 /// `burning` (sorted step ranges), summed per sample interval, J.
 fn joule(
@@ -211,7 +217,7 @@ fn joule(
     series: &ArcSeries<'_>,
     seed: u64,
     repetition: u64,
-    burning: &[(usize, usize)],
+    burning: &[(u64, usize, usize)],
 ) -> Vec<f64> {
     let mut out = vec![0.0; series.force_n.len()];
     let mut cells = plan.cells(seed, repetition);
@@ -221,8 +227,8 @@ fn joule(
     let h = plan.step_s();
     let mut arcs = burning.iter().peekable();
     for j in 0..plan.steps() {
-        while arcs.next_if(|&&(_, j1)| j1 <= j).is_some() {}
-        if arcs.peek().is_some_and(|&&(j0, _)| j0 <= j) {
+        while arcs.next_if(|&&(_, _, j1)| j1 <= j).is_some() {}
+        if arcs.peek().is_some_and(|&&(_, j0, _)| j0 <= j) {
             continue;
         }
         let tau = (j as f64 + 0.5) * h;
