@@ -233,3 +233,21 @@ def test_the_wear_map_figure_draws_energies_and_wear(run):
     assert len(fig.axes) == 2 and len(fig.axes[0].patches) == 3 * m.bins.height
     with pytest.raises(ParameterError, match="no wear energies"):
         wear_map_figure(line_map(r, spark, arcs, bin_m=5.0))
+
+
+def test_through_an_overlap_the_contact_points_energies_add_up():
+    from pcspark.linemap import contact_points
+
+    coarse = {"simulation": {"element_length_m": 1.0, "dt_s": 2e-3, "vertical_plane": True, "start_m": 440.0, "end_m": 715.0}}
+    r = pcspark.simulate("line_overlap", SPEED_KMH, overrides=coarse)
+    points = contact_points(r, 600.0, speed_kmh=SPEED_KMH, repetitions=10, seed=1)
+    assert len(points.sparks) == 2
+    b = line_map(r, points, bin_m=5.0, wear={}).bins
+    # Friction: μ_f v Σ F dt over both wires' forces, to the resampling of the arc step (1 %).
+    forces = r.wire_forces(0)
+    expected = wear.DEFAULT_FRICTION_COEFFICIENT * SPEED_KMH / 3.6 * r.info["dt_s"] * np.clip(forces, 0.0, None).sum()
+    assert b["friction_j"].sum() == pytest.approx(expected, rel=0.01)
+    arcs = sum(a.events["energy_j"].sum() / a.repetitions for a in points.arcs)
+    assert b["arc_j"].sum() == pytest.approx(arcs, rel=1e-12)
+    both = (points.current_a[0] > 0) & (points.current_a[1] > 0)
+    assert both.any() and b["joule_j"].sum() > 0.0
