@@ -320,7 +320,8 @@ def line_map(
         Also the energies that wear wire and strip per bin (:func:`pcspark.wear.line_columns`:
         ``friction_j``, ``joule_j``, ``arc_j`` per repetition and per km of travel, and with
         ``wire``/``strip`` coefficients the wear), with these options
-        (``friction_coefficient``, ``wire``, ``strip``, ``arc_wire_fraction``); needs the arcs.
+        (``friction_coefficient``, ``wire``, ``strip``, ``arc_wire_fraction``, and with ``wire``
+        ``section_mm2`` and ``limit_mm2`` for ``passes_until_limit``); needs the arcs.
 
     Returns
     -------
