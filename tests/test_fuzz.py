@@ -481,3 +481,21 @@ def test_line_map_and_contact_points_with_a_hostile_argument(data):
     r, spark = _line_run()
     fuzz_kwargs(lambda **k: line_map(r, spark, **k).bins, {"bin_m": 5.0, "pantograph": 0}, data)
     fuzz_kwargs(lambda **k: contact_points(r, repetitions=2, **k).eta, {"current_a": 300.0, "speed_kmh": 300.0, "pantograph": 0}, data)
+
+
+@FUZZ
+@given(st.data())
+def test_wear_energies_law_and_fit(data):
+    from pcspark import wear
+
+    r = pcspark.spark_rate(_FORCE, _CURRENT, repetitions=2)
+    gap = np.where(_FORCE > 100.0, -1e-3, 2e-3)
+    base = dict(dt_s=5e-4, speed_kmh=300.0, friction_coefficient=0.22, gap_m=gap, position_m=np.arange(_FORCE.size) * 0.04,
+                start_s=0.0, model=pcspark.ArcModel(step_s=1e-4), bin_m=1.0, n_threads=1)
+    fuzz_kwargs(lambda **kw: wear.energies(r, **kw), base, data)
+    table = pl.DataFrame({"friction_j_per_km": [2e4, 3e4, 1e4, 4e4, 2.5e4], "joule_j_per_km": [1e3, 3e3, 2e3, 5e2, 4e3],
+                          "arc_j_per_km": [0.0, 1e4, 5e3, 2e3, 8e3]})
+    k = {"k_friction": 1e-9, "k_joule": 1e-8, "k_arc": 2e-8}
+    fuzz_kwargs(lambda **kw: wear.wear_rates(table, **kw), dict(wire=k, strip=k, arc_wire_fraction=0.5), data)
+    fuzz_kwargs(wear.passes_until, dict(wire_wear_mm2_per_100k_passes=[1.0, 0.5], section_mm2=120.0, limit_mm2=96.0), data)
+    fuzz_kwargs(lambda **kw: wear.fit(table, **kw), dict(measured=[1.0, 2.0, 1.5, 1.2, 2.2], arc_share=0.5), data)

@@ -70,6 +70,7 @@ def test_the_line_map_carries_the_energies_per_bin(run):
     assert worst["wire_wear_mm2_per_100k_passes"][0] == m.bins.filter(pl.col("in_window"))["wire_wear_mm2_per_100k_passes"].max()
     limited = line_map(r, spark, arcs, bin_m=5.0, wear={"wire": coefficients, "section_mm2": 120.0, "limit_mm2": 96.0})
     worn = limited.bins.filter(pl.col("wire_wear_mm2_per_100k_passes") > 0.0)
+    assert limited.bins["passes_until_limit"].null_count() == limited.bins.height - worn.height
     np.testing.assert_allclose(worn["passes_until_limit"].to_numpy(), 24.0 / (worn["wire_wear_mm2_per_100k_passes"].to_numpy() / 1e5), rtol=1e-12)
     with pytest.raises(ParameterError, match="together"):
         line_map(r, spark, arcs, bin_m=5.0, wear={"section_mm2": 120.0, "limit_mm2": 96.0})
@@ -136,8 +137,10 @@ def test_the_wear_law_and_the_passes_until_the_section_limit():
     assert out["wire_wear_mm2_per_100k_passes"][0] == pytest.approx(1e5 * per_pass, rel=1e-12)
     assert out["strip_wear_mm_per_10k_km"][0] == pytest.approx(1e4 * (2e-9 * 2e4 + 3e-8 * 1e3 + 4e-8 * 0.75 * 4e3), rel=1e-12)
     assert wear.wear_rates(table).columns == table.columns
-    passes = wear.passes_until([1.0, 0.0], section_mm2=120.0, limit_mm2=96.0)
-    assert passes[0] == pytest.approx(24.0 / 1e-5) and passes[1] == np.inf
+    passes = wear.passes_until([1.0, 2.0], section_mm2=120.0, limit_mm2=96.0)
+    np.testing.assert_allclose(passes, [24.0 / 1e-5, 12.0 / 1e-5], rtol=1e-12)
+    with pytest.raises(ParameterError, match=r"wire_wear_mm2_per_100k_passes\[1\] = 0.0"):
+        wear.passes_until([1.0, 0.0], section_mm2=120.0, limit_mm2=96.0)
     with pytest.raises(ParameterError, match="limit_mm2"):
         wear.passes_until(1.0, section_mm2=120.0, limit_mm2=130.0)
     with pytest.raises(ParameterError, match="k_arc"):

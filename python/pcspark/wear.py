@@ -231,7 +231,7 @@ def line_columns(dynamics, points, *, pantograph: int, index: np.ndarray, first:
 
     ``options``: ``friction_coefficient``; for :func:`wear_rates` ``wire``, ``strip``,
     ``arc_wire_fraction``; with ``wire``, ``section_mm2`` and ``limit_mm2`` for
-    :func:`passes_until` (column ``passes_until_limit``).
+    :func:`passes_until` (column ``passes_until_limit``, null where the wire does not wear).
     """
     from .linemap import _wire_gaps
 
@@ -259,7 +259,12 @@ def line_columns(dynamics, points, *, pantograph: int, index: np.ndarray, first:
     table = wear_rates(table, wire=options.get("wire"), strip=options.get("strip"), arc_wire_fraction=options.get("arc_wire_fraction", DEFAULT_ARC_WIRE_FRACTION))
     out = {c: table[c].to_numpy() for c in table.columns if c != "distance_km"}
     if passes:
-        out["passes_until_limit"] = passes_until(out[WEAR_COLUMNS[0]], section_mm2=options["section_mm2"], limit_mm2=options["limit_mm2"])
+        rate = out[WEAR_COLUMNS[0]]
+        worn = rate > 0.0
+        until = np.zeros(rate.size)
+        if worn.any():
+            until[worn] = passes_until(rate[worn], section_mm2=options["section_mm2"], limit_mm2=options["limit_mm2"])
+        out["passes_until_limit"] = pl.Series("passes_until_limit", until).set(pl.Series(~worn), None)
     return out
 
 
@@ -303,7 +308,7 @@ def wear_rates(
 
 def passes_until(wire_wear_mm2_per_100k_passes, *, section_mm2: float, limit_mm2: float) -> np.ndarray:
     """Passes until the contact wire's section, ``section_mm2`` now, is worn down to
-    ``limit_mm2`` at the wear rate of each place (inf where it does not wear).
+    ``limit_mm2`` at the wear rate of each place (which must wear: a rate of 0 is an error).
 
     Parameters
     ----------
@@ -318,13 +323,16 @@ def passes_until(wire_wear_mm2_per_100k_passes, *, section_mm2: float, limit_mm2
     lim = real("limit_mm2", limit_mm2, "mm^2")
     if not 0.0 <= lim < section:
         raise ParameterError(f"limit_mm2 = {lim} mm^2 is out of range: allowed [0, {section}) mm^2 (below section_mm2)")
-    rate = np.atleast_1d(np.asarray(wire_wear_mm2_per_100k_passes, dtype=float))
-    if not np.all(np.isfinite(rate)) or np.any(rate < 0.0):
-        k = int(np.flatnonzero(~(np.isfinite(rate) & (rate >= 0.0)))[0])
-        raise ParameterError(f"wire_wear_mm2_per_100k_passes[{k}] = {rate[k]} mm^2 is out of range: allowed [0, inf) mm^2")
-    per_pass = rate / 1e5
-    with np.errstate(divide="ignore"):
-        return np.where(per_pass > 0.0, (section - lim) / np.where(per_pass > 0.0, per_pass, 1.0), np.inf)
+    rate = finite_series("wire_wear_mm2_per_100k_passes", np.atleast_1d(wire_wear_mm2_per_100k_passes), "mm^2")
+    if not np.all(rate > 0.0):
+        k = int(np.flatnonzero(~(rate > 0.0))[0])
+        raise ParameterError(f"wire_wear_mm2_per_100k_passes[{k}] = {rate[k]} mm^2 is out of range: allowed (0, inf) mm^2 (a place that does not wear never reaches the limit)")
+    with np.errstate(over="ignore", divide="ignore"):
+        passes = (section - lim) / (rate / 1e5)
+    if not np.all(np.isfinite(passes)):
+        k = int(np.flatnonzero(~np.isfinite(passes))[0])
+        raise ParameterError(f"wire_wear_mm2_per_100k_passes[{k}] = {rate[k]} mm^2 is out of range: so small that the passes overflow")
+    return passes
 
 
 @dataclass(frozen=True)
@@ -378,7 +386,8 @@ def fit(energies: pl.DataFrame, measured, *, arc_share: float = 1.0) -> WearFit:
     measured : array_like
         The measured wear of each row (any unit: the coefficients are in it per J/km).
     arc_share : float, default 1.0
-        Share of the arc energy that wears this body (``arc_wire_fraction`` for the wire).
+        Share of the arc energy that wears this body (``arc_wire_fraction`` for the wire), in
+        [1e-6, 1].
 
     Raises
     ------
@@ -396,8 +405,8 @@ def fit(energies: pl.DataFrame, measured, *, arc_share: float = 1.0) -> WearFit:
     if missing:
         raise ParameterError(f"energies: missing column(s) {', '.join(missing)}")
     share = real("arc_share", arc_share)
-    if not 0.0 < share <= 1.0:
-        raise ParameterError(f"arc_share = {share} is out of range: allowed (0, 1]")
+    if not 1e-6 <= share <= 1.0:
+        raise ParameterError(f"arc_share = {share} is out of range: allowed [1e-6, 1]")
     a = energies.select(ENERGY_COLUMNS).cast(pl.Float64).to_numpy() * np.array([1.0, 1.0, share])
     y = finite_series("measured", measured)
     rows = a.shape[0]
