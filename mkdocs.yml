@@ -42,6 +42,7 @@ nav:
   - Theory and modelling choices:
       - Spark model: model.md
       - Pantograph–catenary dynamics: dynamics.md
+      - Wear of wire and strips: wear.md
       - Vehicle–grid model: grid.md
       - Studies at scale: studies.md
   - Validation: validation.md
@@ -54,6 +55,7 @@ nav:
       - pcspark.survey: api/survey.md
       - pcspark.linemap: api/linemap.md
       - pcspark.acceptance: api/acceptance.md
+      - pcspark.wear: api/wear.md
       - pcspark.wind: api/wind.md
       - pcspark.grid: api/grid.md
       - pcspark.materials: api/materials.md

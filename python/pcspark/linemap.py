@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 import polars as pl
@@ -104,7 +104,7 @@ class LineMap:
         rows = self.bins.filter((pl.col("steps") > 0) & (pl.col("in_window") | (not window_only)))
         top = rows.sort(by, descending=True, maintain_order=True).head(n)
         what = [self.at(a, b) for a, b in zip(top["x_start_m"], top["x_end_m"])]
-        keep = [c for c in ("eta", "nq_pct", "arc_energy_j") if c in top.columns]
+        keep = [c for c in ("eta", "nq_pct", "arc_energy_j") if c in top.columns] + ([by] if by not in ("eta", "nq_pct", "arc_energy_j") else [])
         return top.select("x_start_m", "x_end_m", *keep).insert_column(2, pl.Series("what", what, dtype=pl.Utf8))
 
     def per_km(self) -> pl.DataFrame:
@@ -392,6 +392,7 @@ def line_map(
     bin_m: float = 5.0,
     pantograph: int = 0,
     features: pl.DataFrame | None = None,
+    wear: dict | None = None,
 ) -> LineMap:
     """Sparks (and arcs) per bin of position along the line.
 
@@ -412,6 +413,12 @@ def line_map(
         Which pantograph of the run.
     features : polars.DataFrame, optional
         :func:`line_features` of the run's catenary, shown in :meth:`LineMap.worst`.
+    wear : dict, optional
+        Also the energies that wear wire and strip per bin (:func:`pcspark.wear.line_columns`:
+        ``friction_j``, ``joule_j``, ``arc_j`` per repetition and per km of travel, and with
+        ``wire``/``strip`` coefficients the wear), with these options
+        (``friction_coefficient``, ``wire``, ``strip``, ``arc_wire_fraction``, and with ``wire``
+        ``section_mm2`` and ``limit_mm2`` for ``passes_until_limit``); needs the arcs.
 
     Returns
     -------
@@ -426,7 +433,12 @@ def line_map(
         raise ShapeError(f"spark has {points.steps} steps but the run records {total.height} for pantograph {pantograph}")
     series = total.head(points.steps).select("time_s", "x_m", "force_n", "in_window")
     uplift = dynamics.supports.group_by("support_x_m", maintain_order=True).agg(uplift_max_mm=1e3 * pl.col("uplift_m").max())
-    return map_of_series(series, points, dt_s=float(dynamics.info["dt_s"]), bin_m=bin_m, features=features, uplift=uplift, window_m=tuple(dynamics.info["window_m"]))
+    dt_s = float(dynamics.info["dt_s"])
+    if points.x_m is None:  # a run on the summed force: its series are the run's
+        k = points.steps
+        gaps = total["gap_m"].to_numpy()[None, :k] if len(points.sparks) == 1 else dynamics.wire_gaps(pantograph)[:, :k]
+        points = replace(points, gaps_m=gaps, x_m=series["x_m"].to_numpy(), dt_s=dt_s, speed_kmh=3.6 * float(dynamics.info["speed_m_s"]))
+    return map_of_series(series, points, dt_s=dt_s, bin_m=bin_m, features=features, uplift=uplift, window_m=tuple(dynamics.info["window_m"]), wear=wear)
 
 
 def _check_run(dynamics) -> None:
@@ -454,6 +466,7 @@ def map_of_series(
     features: pl.DataFrame | None = None,
     uplift: pl.DataFrame | None = None,
     window_m: tuple[float, float] | None = None,
+    wear: dict | None = None,
 ) -> LineMap:
     """The line map of a series (a run's window, a whole run or an inspection record).
 
@@ -473,15 +486,12 @@ def map_of_series(
     window_m : tuple of float, optional
         The evaluation window, m: a bin is ``in_window`` when it lies inside it (None: every
         bin, as for a record).
+    wear : dict, optional
+        The wear energies (and wear) per bin, as :func:`line_map`.
     """
     bin_m = positive("bin_m", bin_m, "m")
     x = finite_series("x_m", series["x_m"].to_numpy(), "m")
-    extent = float(x.max() - x.min())
-    if extent / bin_m > MAX_BINS:
-        raise ParameterError(f"bin_m = {bin_m} m is out of range: allowed [{extent / MAX_BINS:.3g}, inf) m for the run's {extent:.0f} m ({MAX_BINS} bins at most)")
-    first = math.floor(x.min() / bin_m)
-    index = np.floor(x / bin_m).astype(np.int64) - first
-    n_bins = int(index.max()) + 1
+    first, index, n_bins = bin_index(x, bin_m)
     steps = np.bincount(index, minlength=n_bins)
     sparks = np.bincount(index, weights=points.spark_counts(), minlength=n_bins)
     reps = points.repetitions
@@ -497,6 +507,10 @@ def map_of_series(
     if points.arcs is not None:
         parts = [_arc_bins(a, first, bin_m, n_bins, steps, dt_s) for a in points.arcs]
         columns.update({k: sum(p[k] for p in parts) for k in parts[0]})
+    if wear is not None:
+        from .wear import line_columns
+
+        columns.update(line_columns(points, index=index, first=first, bin_m=bin_m, n_bins=n_bins, steps=steps, **wear))
     features = features if features is not None else pl.DataFrame(schema=_FEATURE_SCHEMA)
     return LineMap(pl.DataFrame(columns), features, reps, series.select("time_s", "x_m", "force_n", "in_window"), uplift, float(dt_s))
 
@@ -569,6 +583,18 @@ def run_record(dynamics: DynamicsResult, current_a=None, *, pantograph: int = 0,
     return c.select("time_s", "x_m", "force_n", "gap_m", *(["current_a"] if current_a is not None else []))
 
 
+def bin_index(x_m: np.ndarray, bin_m: float) -> tuple[int, np.ndarray, int]:
+    """The bins of width ``bin_m`` covering positions ``x_m`` (m): the first bin's number
+    (bin b covers [b·bin_m, (b+1)·bin_m)), each position's bin counted from it, and the number
+    of bins (at most :data:`MAX_BINS`)."""
+    extent = float(x_m.max() - x_m.min())
+    if extent / bin_m > MAX_BINS:
+        raise ParameterError(f"bin_m = {bin_m} m is out of range: allowed [{extent / MAX_BINS:.3g}, inf) m for the run's {extent:.0f} m ({MAX_BINS} bins at most)")
+    first = math.floor(x_m.min() / bin_m)
+    index = np.floor(x_m / bin_m).astype(np.int64) - first
+    return first, index, int(index.max()) + 1
+
+
 def _arc_bins(arcs: ArcResult, first: int, bin_m: float, n_bins: int, steps: np.ndarray, dt_s: float) -> dict:
     """Arcs, energy and NQ per bin, each arc in the bin where it ignited."""
     e = arcs.events
@@ -582,4 +608,4 @@ def _arc_bins(arcs: ArcResult, first: int, bin_m: float, n_bins: int, steps: np.
     }
 
 
-__all__ = ["OUT_OF_REACH_GAP_M", "SURVEY_FAULT_M", "ContactPoints", "LineMap", "contact_points", "line_features", "line_map", "map_of_series", "points_of_series", "record_map", "run_record"]
+__all__ = ["OUT_OF_REACH_GAP_M", "SURVEY_FAULT_M", "ContactPoints", "LineMap", "bin_index", "contact_points", "line_features", "line_map", "map_of_series", "points_of_series", "record_map", "run_record"]

@@ -15,6 +15,9 @@ spark location map, NQ.
   force, head-to-wire gap and current with the same seed and repetitions: arcs per repetition and
   per km, arc energy per km, durations, peak voltage and NQ = Σ durations of the arcs of at least
   ``min_arc_s`` / total time (EN 50317 / EN 50367), with the EN 50367 AC limit as a verdict.
+- **Wear.** The energies that wear wire and strip per km of travel (:mod:`pcspark.wear`: friction
+  work, Joule heat in the contact, arc energy) on the same series, cells and arcs, and with the
+  ``wire_wear`` / ``strip_wear`` coefficients the wear.
 - **Location map.** η per bin of the position within the span, folded over the evaluated spans
   (the bins sum to η), and the arc energy started in each bin (J per repetition).
 - **Cache.** Dynamics runs are stored under ``cache_dir`` by :func:`dynamics_key`, the hash of the
@@ -39,6 +42,7 @@ from ..errors import ConfigError
 from ..arc import ArcModel, ArcResult, run_arcs
 from ..linemap import ContactPoints, map_of_series, points_of_series
 from ..spark import SpotCounts, spark_rate
+from .. import wear
 from .schema import CASE_KEYS, validate_case, with_defaults
 from .store import case_key
 from .tables import rescale_force
@@ -389,6 +393,23 @@ def window_frame(window: pl.DataFrame, idx: np.ndarray | None) -> pl.DataFrame:
     return w.with_columns(in_window=pl.lit(True))
 
 
+def _wear(case: dict, points: ContactPoints, start_s: float) -> dict:
+    """The energies that wear wire and strip per km of travel (:func:`pcspark.wear.energies`,
+    summed over the contact points) and, with the case's coefficients, the wear
+    (:func:`pcspark.wear.wear_rates`)."""
+    gaps = points.gaps_m if points.gaps_m is not None else [None] * len(points.sparks)
+    rows = [
+        wear.energies(
+            spark, arcs, dt_s=points.dt_s, speed_kmh=points.speed_kmh, friction_coefficient=float(case["friction_coefficient"]),
+            gap_m=gap, position_m=points.x_m, start_s=start_s, bin_m=None,
+        ).select(wear.ENERGY_COLUMNS)
+        for spark, arcs, gap in zip(points.sparks, points.arcs, gaps)
+    ]
+    table = rows[0] if len(rows) == 1 else pl.concat(rows).sum()
+    table = wear.wear_rates(table, wire=case["wire_wear"], strip=case["strip_wear"], arc_wire_fraction=float(case["arc_wire_fraction"]))
+    return {c: float(table[c][0]) for c in table.columns}
+
+
 def run_case(
     case: dict, cache_dir: str | Path | None = None, arcs_dir: str | Path | None = None, line_maps_dir: str | Path | None = None
 ) -> dict:
@@ -415,7 +436,9 @@ def run_case(
         ``eta`` with ``eta_ci_low``/``eta_ci_high`` and ``expected_eta``, the arc columns
         :data:`ARC_COLUMNS` (``arcs`` and ``counted_arcs`` per repetition, ``nq_pct`` (%) with
         its limit and verdict, ``arcs_per_km``, ``arc_energy_j_per_km`` (J/km),
-        ``mean_arc_ms``/``max_arc_ms`` (ms), ``arc_peak_voltage_v`` (V)), ``location_eta`` (η per
+        ``mean_arc_ms``/``max_arc_ms`` (ms), ``arc_peak_voltage_v`` (V)), ``friction_j_per_km``,
+        ``joule_j_per_km``, ``arc_j_per_km`` (J/km) and with coefficients
+        ``wire_wear_mm2_per_100k_passes``, ``strip_wear_mm_per_10k_km``, ``location_eta`` (η per
         bin of the position in the span), ``location_arc_energy_j`` (arc energy per bin, J per
         repetition), ``dynamics_key``, ``wall_s`` (s).
     """
@@ -455,6 +478,7 @@ def run_case(
     if line_maps_dir is not None:
         _write_line_map(map_of_series(window_frame(window, idx), points, dt_s=dt, bin_m=float(full["line_map_bin_m"])), case, Path(line_maps_dir))
     sparks = points.spark_counts()
+    worn = _wear(full, points, float(window["time_s"][0]))
     line = case_line(full)
     bins = int(full["location_bins"])
     loc = location_map(x, sparks, points.repetitions, line, bins)
@@ -481,6 +505,7 @@ def run_case(
         **{k: float(a[k]) for k in ARC_COLUMNS},
         "nq_limit_pct": NQ_LIMIT_AC_PCT,
         "nq_verdict": "pass" if nq <= NQ_LIMIT_AC_PCT else "fail",
+        **worn,
         "location_eta": [float(v) for v in loc],
         "location_arc_energy_j": [float(v) for v in energy_map(arcs, line, bins)],
         "dynamics_key": dynamics_key(full),
