@@ -46,12 +46,14 @@ def test_line_map_command_writes_its_outputs_and_finds_the_missing_dropper(tmp_p
     out = tmp_path / "map"
     res = CliRunner().invoke(main, ["line-map", "examples/line_missing_dropper.toml", "--speed-kmh", "300", "--current", "600", "--out", str(out), "--plot", "--json", "--quiet"])
     assert res.exit_code == 0, res.output
-    assert sorted(p.name for p in out.iterdir()) == sorted([*OUTPUTS, "line_map.png"])
+    assert sorted(p.name for p in out.iterdir()) == sorted([*OUTPUTS, "worst_wear.csv", "line_map.png", "wear_map.png"])
     payload = json.loads(res.stdout)
     top3 = payload["worst"][:3]
     assert any(w["x_start_m"] <= MISSING_X_M < w["x_end_m"] and "missing dropper" in w["what"] for w in top3)
     bins = pl.read_parquet(out / "line_map.parquet")
-    assert {"in_window", "eta", "eta_share", "nq_pct"} <= set(bins.columns)
+    assert {"in_window", "eta", "eta_share", "nq_pct", "friction_j_per_km", "joule_j_per_km", "arc_j_per_km"} <= set(bins.columns)
+    by_wear = pl.read_csv(out / "worst_wear.csv")
+    assert by_wear["arc_j_per_km"].to_list() == sorted(by_wear["arc_j_per_km"].to_list(), reverse=True)
     assert bins.filter(~pl.col("in_window")).height > 0  # run-in and run-out spans are on the map, flagged
     worst = pl.read_csv(out / "worst.csv")
     assert worst.height == 10 and worst["x_start_m"][0] == top3[0]["x_start_m"]
@@ -255,3 +257,20 @@ def test_study_line_map_writes_one_map_per_case_summing_to_its_eta(tmp_path):
     assert len(maps) == 2
     sums = sorted(pl.read_parquet(p)["eta_share"].sum() for p in maps)
     assert sums == pytest.approx(sorted(table["eta"].to_list()), rel=1e-12)
+
+
+def test_line_map_command_on_a_record_with_a_wear_law(short_run, tmp_path):
+    path = tmp_path / "record.parquet"
+    run_record(short_run, 600.0, window_only=False).with_columns(speed_kmh=pl.lit(300.0)).write_parquet(path)
+    out = tmp_path / "map"
+    args = ["line-map", "examples/en50318_2018.toml", "--record", str(path), "--repetitions", "5", "--out", str(out),
+            "--wire-wear", "1e-9,1e-9,1e-9", "--section-mm2", "150", "--limit-mm2", "120", "--json"]
+    res = CliRunner().invoke(main, args)
+    assert res.exit_code == 0, res.output
+    bins = pl.read_parquet(out / "line_map.parquet")
+    assert {"wire_wear_mm2_per_100k_passes", "passes_until_limit"} <= set(bins.columns)
+    worst = json.loads(res.stdout)["worst_wear"]
+    rates = [w["wire_wear_mm2_per_100k_passes"] for w in worst]
+    assert rates == sorted(rates, reverse=True) and rates[0] > 0.0
+    res = CliRunner().invoke(main, [*args[:-7], "--wire-wear", "1,2"])
+    assert res.exit_code == 2 and "--wire-wear = '1,2'" in res.output

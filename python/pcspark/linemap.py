@@ -125,10 +125,12 @@ def _check_table(name: str, table, columns: tuple[str, ...]) -> None:
 
 def _sums(b: pl.DataFrame, by: str | None = None) -> pl.DataFrame:
     """Bins summed (per ``by``, or all together): steps, η over them and, with arcs, arcs,
-    arc energy and NQ (burning time over the time in them)."""
+    arc energy and NQ (burning time over the time in them); with wear energies, the friction,
+    Joule and arc energy (J per repetition) in them."""
     sums = [pl.col("steps").sum(), (pl.col("eta") * pl.col("steps")).sum().alias("_sparks")]
     if "arcs" in b.columns:
         sums += [pl.col("arcs").sum(), pl.col("arc_energy_j").sum(), (pl.col("nq_pct") * pl.col("steps")).sum().alias("_nq")]
+    sums += [pl.col(c).sum() for c in ("friction_j", "joule_j", "arc_j") if c in b.columns]
     out = b.group_by(by, maintain_order=True).agg(sums) if by else b.select(sums)
     out = out.with_columns(eta=pl.col("_sparks") / pl.col("steps").clip(lower_bound=1)).drop("_sparks")
     if "arcs" in b.columns:
@@ -523,6 +525,7 @@ def record_map(
     bin_m: float = 5.0,
     features: pl.DataFrame | None = None,
     arcs: bool = True,
+    wear: dict | None = None,
     **spark_kwargs,
 ) -> LineMap:
     """The line map of an inspection record (:func:`pcspark.read_record`): the spark and arc
@@ -541,6 +544,8 @@ def record_map(
         As :func:`line_map`.
     arcs : bool, default True
         Also run the arc model.
+    wear : dict, optional
+        The wear energies (and wear) per bin, as :func:`line_map`.
     **spark_kwargs
         As :func:`pcspark.spark_rate`.
     """
@@ -566,7 +571,7 @@ def record_map(
     x = record["x_m"].to_numpy()
     points = points_of_series(force[None, :], gaps, x, per_step("current_a", current_a, t.size, "A"), dt_s=dt_s, speed_kmh=speed_kmh, start_s=float(t[0]), arcs=arcs, **spark_kwargs)
     series = record.select("time_s", "x_m", "force_n").with_columns(in_window=pl.lit(True))
-    return map_of_series(series, points, dt_s=dt_s, bin_m=bin_m, features=features)
+    return map_of_series(series, points, dt_s=dt_s, bin_m=bin_m, features=features, wear=wear)
 
 
 def run_record(dynamics: DynamicsResult, current_a=None, *, pantograph: int = 0, window_only: bool = True) -> pl.DataFrame:

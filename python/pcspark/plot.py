@@ -370,6 +370,20 @@ _FEATURE_STYLE = {
 }
 
 
+def _draw_features(ax, features, *, labelled: bool) -> None:
+    """The line's features on an axis along the line: a line per point, an overlap as the
+    stretch it covers; with ``labelled`` each kind once in the legend."""
+    seen = set()
+    for x, x_end, kind in zip(features["x_m"], features["x_end_m"], features["kind"]):
+        style = _FEATURE_STYLE.get(kind, {"color": "tab:purple", "ls": "--", "lw": 1.0})
+        name = kind if labelled and kind not in seen else None
+        if x_end > x:  # an overlap: the stretch where two wires run side by side
+            ax.axvspan(x, x_end, color=style["color"], alpha=0.12, lw=0, label=name, zorder=0)
+        else:
+            ax.axvline(x, **style, label=name, zorder=3 if kind in ("defect", "survey") else 1)
+        seen.add(kind)
+
+
 def line_map_figure(line_map, *, label: str = ""):
     """Sparks and arcs along the line: η per bin (and the arc energy per bin, when the map has
     arcs) against the position, the line's features marked and the bins outside the evaluation
@@ -399,16 +413,7 @@ def line_map_figure(line_map, *, label: str = ""):
     for ax, (column, y_label) in zip(axes[:, 0], panels):
         ax.bar(x0 + width / 2, b[column].to_numpy(), width=width * 0.95, color=colours, zorder=2)
         ax.set_ylabel(y_label)
-        seen = set()
-        f = line_map.features
-        for x, x_end, kind in zip(f["x_m"], f["x_end_m"], f["kind"]):
-            style = _FEATURE_STYLE.get(kind, {"color": "tab:purple", "ls": "--", "lw": 1.0})
-            label = None if kind in seen else kind
-            if x_end > x:  # an overlap: the stretch where two wires run side by side
-                ax.axvspan(x, x_end, color=style["color"], alpha=0.12, lw=0, label=label, zorder=0)
-            else:
-                ax.axvline(x, **style, label=label, zorder=3 if kind in ("defect", "survey") else 1)
-            seen.add(kind)
+        _draw_features(ax, line_map.features, labelled=True)
     axes[0, 0].set_title(f"Sparks and arcs along the line {label}".strip())
     axes[0, 0].legend(fontsize=7, loc="upper right", ncol=3)
     axes[-1, 0].set_xlabel("position along the line (m)")
@@ -462,8 +467,7 @@ def wear_map_figure(line_map, *, label: str = ""):
         axes[1, 0].bar(x0 + width / 2, b[WEAR_COLUMNS[0]].to_numpy(), width=width * 0.95, color=np.where(alpha == 1.0, "tab:brown", "lightgray"))
         axes[1, 0].set_ylabel("wire section loss\n(mm² per 10⁵ passes)")
     for ax in axes[:, 0]:
-        for x, kind in zip(line_map.features["x_m"], line_map.features["kind"]):
-            ax.axvline(x, **_FEATURE_STYLE.get(kind, {"color": "tab:purple", "ls": "--", "lw": 1.0}))
+        _draw_features(ax, line_map.features, labelled=False)
     axes[0, 0].set_title(f"Wear energies along the line {label}".strip())
     axes[-1, 0].set_xlabel("position along the line (m)")
     fig.tight_layout()
