@@ -5,7 +5,7 @@
 //! independence, and the errors of bad `[wind]` data.
 
 use pcspark_core::Error;
-use pcspark_core::dynamics::aero::AeroLoad;
+use pcspark_core::dynamics::aero::{AeroLoad, FieldFrame};
 use pcspark_core::dynamics::catenary::Catenary;
 use pcspark_core::dynamics::config::Stepping;
 use pcspark_core::dynamics::element::Bar;
@@ -57,6 +57,16 @@ fn wire(l: f64, n: usize, t: f64, rho: f64) -> (Structure, Vec<usize>) {
     (s, nodes)
 }
 
+/// The field frame of a line of `length_m` from x = 0, run for 1 s.
+fn frame(length_m: f64) -> FieldFrame {
+    FieldFrame {
+        origin_m: 0.0,
+        length_m,
+        duration_s: 1.0,
+        offset_s: 0.0,
+    }
+}
+
 fn wire_aero(diameter_m: f64) -> WireAeroConfig {
     WireAeroConfig {
         diameter_m,
@@ -74,7 +84,7 @@ fn taut_wire_deflects_by_q_l2_over_8t_along_the_wind() {
         let w = wind(&format!(
             "speed_m_s = 25.0\nattack_angle_deg = {angle}\nturbulence = \"none\""
         ));
-        let aero = AeroLoad::new(&s, &[(&nodes, &wire_aero(d))], &w, l, 1.0)
+        let aero = AeroLoad::new(&s, &[(&nodes, &wire_aero(d))], &w, &frame(l), 1.0)
             .unwrap()
             .unwrap();
         let u = statics::solve(&s, &aero.mean_load_n(s.dofs()), 1e-5).unwrap();
@@ -107,7 +117,7 @@ fn blow_off(contact_d: f64, messenger_d: f64) -> (f64, f64) {
     let mut w = wind("speed_m_s = 20.0\nturbulence = \"none\"");
     w.contact_wire.diameter_m = contact_d;
     w.messenger_wire.diameter_m = messenger_d;
-    let aero = AeroLoad::for_catenary(&cat, &w, 300.0, 1.0)
+    let aero = AeroLoad::for_catenary(&cat, &w, &frame(300.0), 1.0)
         .unwrap()
         .unwrap();
     let s = &cat.structure;
@@ -147,7 +157,7 @@ fn free_decay(u_wind: f64, steps: usize, dt: f64) -> (Vec<f64>, Vec<f64>) {
     let (l, n, t, rho) = (50.0, 50, 20_000.0, 1.35);
     let (s, nodes) = wire(l, n, t, rho);
     let w = wind(&format!("speed_m_s = {u_wind}\nturbulence = \"none\""));
-    let aero = AeroLoad::new(&s, &[(&nodes, &wire_aero(0.0144))], &w, l, 1.0)
+    let aero = AeroLoad::new(&s, &[(&nodes, &wire_aero(0.0144))], &w, &frame(l), 1.0)
         .unwrap()
         .unwrap();
     let dofs = s.dofs();
@@ -592,4 +602,44 @@ fn linear_cables_in_wind_take_one_pass_and_follow_the_converged_run() {
             "vertical plane {vertical_plane}: residual checks per step: converged {ia:.2}, one-pass {ib:.2}"
         );
     }
+}
+
+/// One field for a whole line: the part a model spans (grid points 37..52, samples 100..900 of
+/// a 2 km line's field) holds the whole field's values at the same points and samples, bit for
+/// bit, and is located and interpolated at the same positions and times.
+#[test]
+fn a_part_of_the_line_field_is_the_whole_field_there() {
+    let c = WindConditions {
+        mean_speed_m_s: 20.0,
+        attack_angle_rad: 0.0,
+        height_m: 6.0,
+        roughness_m: 0.05,
+        coherence_decay: 16.0,
+    };
+    let line = GridSampling {
+        length_m: 2000.0,
+        spacing_m: 5.0,
+        dt_s: 0.02,
+        duration_s: 30.0,
+        cutoff_hz: 10.0,
+        frequency_step_hz: 0.002,
+        seed: 3,
+    };
+    let whole = GridField::generate(&c, &line).unwrap();
+    let part = line.part((183.0, 257.0), (2.0, 17.99));
+    assert_eq!((part.points.clone(), part.samples.clone()), (36..53, 100..901));
+    let p = GridField::generate_part(&c, &line, &part).unwrap();
+    assert_eq!((p.points, p.steps), (17, 801));
+    for (k, j) in part.points.clone().enumerate() {
+        assert_eq!(p.u_series(k), &whole.u_series(j)[part.samples.clone()]);
+        assert_eq!(p.w_series(k), &whole.w_series(j)[part.samples.clone()]);
+    }
+    for (x, t) in [(190.3, 2.5), (251.0, 17.3), (222.2, 9.01)] {
+        let (a, b) = (
+            whole.velocity_m_s(whole.locate(x), whole.time_weight(t)),
+            p.velocity_m_s(p.locate(x), p.time_weight(t)),
+        );
+        assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12, "{a:?} {b:?}");
+    }
+    assert!(whole.u_series(40).iter().any(|&u| u.abs() > 0.5));
 }

@@ -12,6 +12,7 @@
 //! load of half of each adjacent element (the lumping of the wire masses).
 
 use super::catenary::Catenary;
+use super::config::Config;
 use super::structure::Structure;
 use super::wind_config::{Turbulence, WindConfig, WireAeroConfig};
 use crate::error::Result;
@@ -85,6 +86,35 @@ struct Node {
     grid: GridPoint,
 }
 
+/// Where a model lies in its line's turbulent field. A line has one field, a function of the
+/// seed, the position along the line and the line's time (from its first support, over the
+/// whole line's run); a model of part of it (a travelling window) takes the part it spans, so
+/// that every window samples its own stretch and time of the same field.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldFrame {
+    /// Along-track position of the field's first point: the line's first support, m.
+    pub origin_m: f64,
+    /// Length of the line, m.
+    pub length_m: f64,
+    /// Duration of the whole line's run, s.
+    pub duration_s: f64,
+    /// The line's time at the model's t = 0, s.
+    pub offset_s: f64,
+}
+
+impl FieldFrame {
+    /// The frame of a model that is the whole line of `config`, run at `speed_m_s`.
+    pub fn of_line(config: &Config, speed_m_s: f64) -> FieldFrame {
+        let g = config.line_geometry();
+        FieldFrame {
+            origin_m: g.start_m(),
+            length_m: g.length_m(),
+            duration_s: config.run_duration_s(speed_m_s),
+            offset_s: 0.0,
+        }
+    }
+}
+
 /// The wind load on the wires of a structure.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AeroLoad {
@@ -95,18 +125,21 @@ pub struct AeroLoad {
     along: [f64; 2],
     normal: [f64; 2],
     ramp_s: f64,
-    /// The turbulent field (`None` for steady wind).
+    /// The line's time at the model's t = 0 ([`FieldFrame::offset_s`]), s.
+    offset_s: f64,
+    /// The part of the line's turbulent field the model spans (`None` for steady wind).
     pub field: Option<GridField>,
 }
 
 impl AeroLoad {
-    /// The load of `config` on the wires `(nodes in along-track order, data)` of `s`, with the
-    /// field generated for `duration_s`; `None` when the wind is off (speed 0).
+    /// The load of `config` on the wires `(nodes in along-track order, data)` of `s`, a model
+    /// placed by `frame` in its line's field and run for `duration_s`; `None` when the wind is
+    /// off (speed 0).
     pub fn new(
         s: &Structure,
         wires: &[(&[usize], &WireAeroConfig)],
         config: &WindConfig,
-        length_m: f64,
+        frame: &FieldFrame,
         duration_s: f64,
     ) -> Result<Option<AeroLoad>> {
         if !config.active() {
@@ -116,8 +149,14 @@ impl AeroLoad {
         let field = match config.turbulence {
             Turbulence::None => None,
             Turbulence::Kaimal => {
-                let sampling = config.sampling_for(length_m, duration_s);
-                Some(GridField::generate(&conditions, &sampling)?)
+                let line = config.sampling_for(frame.length_m, frame.duration_s);
+                let xs = wires.iter().flat_map(|(n, _)| n.iter().map(|&i| s.coords[i][0]));
+                let (a, b) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                    (a.min(x), b.max(x))
+                });
+                let t = (frame.offset_s, frame.offset_s + duration_s);
+                let part = line.part((a - frame.origin_m, b - frame.origin_m), t);
+                Some(GridField::generate_part(&conditions, &line, &part)?)
             }
         };
         let mut nodes = Vec::new();
@@ -135,7 +174,7 @@ impl AeroLoad {
                         index: 0,
                         weight: 0.0,
                     },
-                    |f| f.locate(x(k)),
+                    |f| f.locate(x(k) - frame.origin_m),
                 );
                 nodes.push(Node {
                     dofs: [s.dof(node, 1), s.dof(node, 2)],
@@ -160,31 +199,30 @@ impl AeroLoad {
             along: [cos, sin],
             normal: [-sin, cos],
             ramp_s: config.fluctuation_ramp_s,
+            offset_s: frame.offset_s,
             field,
         }))
     }
 
-    /// The load on both wires of a catenary of one tension section (wind on a line of several
-    /// is refused by [`crate::dynamics::Config::validate`]).
+    /// The load on every contact and messenger wire of a catenary (every tension section of a
+    /// line, the same field at the same position).
     pub fn for_catenary(
         c: &Catenary,
         config: &WindConfig,
-        length_m: f64,
+        frame: &FieldFrame,
         duration_s: f64,
     ) -> Result<Option<AeroLoad>> {
-        AeroLoad::new(
-            &c.structure,
-            &[
-                (&c.contact_wires[0], &config.contact_wire),
-                (&c.messenger_wires[0], &config.messenger_wire),
-            ],
-            config,
-            length_m,
-            duration_s,
-        )
+        let contact = c.contact_wires.iter().map(|w| (&w[..], &config.contact_wire));
+        let messenger = c
+            .messenger_wires
+            .iter()
+            .map(|w| (&w[..], &config.messenger_wire));
+        let wires: Vec<_> = contact.chain(messenger).collect();
+        AeroLoad::new(&c.structure, &wires, config, frame, duration_s)
     }
 
-    /// Fade-in factor of the fluctuations at `t_s`.
+    /// Fade-in factor of the fluctuations at the model's time `t_s` (a model starts at rest,
+    /// whatever the line's time).
     fn ramp(&self, t_s: f64) -> f64 {
         if t_s >= self.ramp_s {
             1.0
@@ -207,7 +245,7 @@ impl AeroLoad {
         // faded in, once per call; each node then interpolates between two points.
         let r = self.ramp(t_s);
         let gusts: Option<Vec<(f64, f64)>> = self.field.as_ref().filter(|_| turbulent).map(|f| {
-            f.at_time(f.time_weight(t_s))
+            f.at_time(f.time_weight(t_s + self.offset_s))
                 .into_iter()
                 .map(|(u, w)| {
                     (
@@ -309,6 +347,7 @@ mod tests {
             along: [cos, sin],
             normal: [-sin, cos],
             ramp_s: 1.0,
+            offset_s: 0.0,
             field: None,
         };
         let c = load.damping_triplets();

@@ -436,7 +436,7 @@ impl Config {
             "-",
         )?;
         if let Some(w) = &s.travelling_window {
-            w.validate(self.wind.is_some())?;
+            w.validate()?;
         }
         self.validate_travel()
     }
@@ -478,6 +478,14 @@ impl Config {
             "m",
         )?;
         Ok(())
+    }
+
+    /// Duration of a run at `speed_m_s`: until the trailing pantograph reaches the end of the
+    /// travel ([`Self::travel_m`]), s.
+    pub fn run_duration_s(&self, speed_m_s: f64) -> f64 {
+        let (start, end) = self.travel_m();
+        let last = self.train.pantograph_offsets_m.last().map_or(0.0, |&o| o);
+        (end - (start - last)) / speed_m_s
     }
 
     /// Start position of the leading pantograph and end position of the trailing one, m

@@ -70,12 +70,6 @@ impl Config {
         if self.line.is_empty() {
             return Ok(());
         }
-        if self.wind.is_some() {
-            return Err(Error::config(
-                "wind",
-                "wind on a line of several tension sections is not modelled (give one section)",
-            ));
-        }
         let sections = self.sections();
         for (i, c) in self.line.section.iter().enumerate() {
             let path = format!("line.section[{i}]");

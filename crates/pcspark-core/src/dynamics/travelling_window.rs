@@ -14,6 +14,7 @@
 //! the wake of the spans before the run-in (the window starts at rest). The test
 //! `travelling_window_follows_the_whole_line` measures it against one model of the whole line.
 
+use super::aero::FieldFrame;
 use super::catenary::Dropper;
 use super::config::Config;
 use super::line::{LineGeometry, SAME_SUPPORT_M};
@@ -66,7 +67,12 @@ impl Plan {
     /// model is dropped before the records are returned.
     fn run_window(&self, k: usize, stop: &AtomicBool) -> Option<Result<WindowRecords>> {
         let run = || -> Result<Option<WindowRecords>> {
-            let model = Model::new(&self.window_config(&self.windows[k])?, self.speed_m_s)?;
+            let w = &self.windows[k];
+            let frame = FieldFrame {
+                offset_s: w.first_step as f64 * self.config.simulation.dt_s,
+                ..FieldFrame::of_line(&self.config, self.speed_m_s)
+            };
+            let model = Model::in_line(&self.window_config(w)?, self.speed_m_s, &frame)?;
             let mut run = Run::new(&model)?;
             while !run.finished() {
                 if stop.load(Ordering::Relaxed) {
@@ -152,7 +158,7 @@ impl WindowedRun {
                 path: "simulation.travelling_window".into(),
                 message: "missing: a windowed run needs the table".into(),
             })?;
-        w.validate(config.wind.is_some())?;
+        w.validate()?;
         check::positive("speed_m_s", speed_m_s, "m/s")?;
         let windows = plan(config, &w, speed_m_s)?;
         let pantographs = config.train.pantograph_offsets_m.len();
@@ -212,10 +218,7 @@ impl WindowedRun {
 
     /// Duration of the whole run, s.
     pub fn duration_s(&self) -> f64 {
-        let c = &self.plan.config;
-        let (start, end) = c.travel_m();
-        let last = c.train.pantograph_offsets_m.last().map_or(0.0, |&o| o);
-        (end - (start - last)) / self.plan.speed_m_s
+        self.plan.config.run_duration_s(self.plan.speed_m_s)
     }
 
     /// Join the next window's records (waiting for its run; the windows after it run meanwhile).

@@ -2,7 +2,7 @@
 //! ([`super::travelling_window`]) and their checks.
 
 use crate::check;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use serde::{Deserialize, Serialize};
 
 /// `[simulation.travelling_window]`: the spans of one window.
@@ -47,8 +47,8 @@ impl Default for TravellingWindowConfig {
 const MAX_WINDOW_SPANS: f64 = 200.0;
 
 impl TravellingWindowConfig {
-    /// Check the three counts; the window is not available with wind (`wind`: the run has it).
-    pub fn validate(&self, wind: bool) -> Result<()> {
+    /// Check the three counts.
+    pub fn validate(&self) -> Result<()> {
         let path = "simulation.travelling_window";
         check::within(
             &format!("{path}.spans"),
@@ -71,14 +71,6 @@ impl TravellingWindowConfig {
             MAX_WINDOW_SPANS,
             "spans",
         )?;
-        if wind {
-            return Err(Error::Config {
-                path: path.into(),
-                message: "not available with [wind]: each window would draw its own turbulent field, which does \
-                          not continue the previous window's (run the line as one model)"
-                    .into(),
-            });
-        }
         Ok(())
     }
 }

@@ -23,6 +23,7 @@ use crate::random::Stream;
 use rustfft::FftPlanner;
 use rustfft::num_complex::Complex64;
 use std::f64::consts::TAU;
+use std::ops::Range;
 
 /// Largest FFT length accepted (2²²: a 23 h record at 20 ms), checked before allocating.
 const MAX_FFT_LEN: usize = 1 << 22;
@@ -49,16 +50,22 @@ pub struct GridSampling {
 }
 
 /// Fluctuations u (along the mean wind) and w (normal to it, in the plane across the track) at
-/// equally spaced points x_j = j·s, tabulated at t_p = p·Δt.
+/// equally spaced points x_j = j·s, tabulated at t_p = p·Δt: the whole field of a
+/// [`GridSampling`], or the part of it a model needs ([`GridField::generate_part`]: points
+/// j₀.., samples p₀..; the same values at the same (j, p)).
 #[derive(Clone, Debug, PartialEq)]
 pub struct GridField {
     /// Spacing of the points, m.
     pub spacing_m: f64,
     /// Time step, s.
     pub dt_s: f64,
-    /// Number of points.
+    /// Position x_{j₀} of the first point held, m from the field's origin.
+    pub first_x_m: f64,
+    /// Time t_{p₀} of the first sample held, s.
+    pub first_t_s: f64,
+    /// Number of points held.
     pub points: usize,
-    /// Samples per point.
+    /// Samples per point held.
     pub steps: usize,
     /// Frequency-line spacing used, Hz.
     pub frequency_step_hz: f64,
@@ -144,19 +151,82 @@ impl GridSampling {
     }
 }
 
+/// The points and samples of a sampling's field that one model needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GridPart {
+    /// Indices of the grid points.
+    pub points: Range<usize>,
+    /// Indices of the time samples.
+    pub samples: Range<usize>,
+}
+
+impl GridSampling {
+    /// The part holding along-track `x_m` = (from, to) (m from the field's origin) at times
+    /// `t_s` = (from, to): the grid points and samples on either side, at least two of each,
+    /// within the sampling's.
+    pub fn part(&self, x_m: (f64, f64), t_s: (f64, f64)) -> GridPart {
+        let span = |from: f64, to: f64, step: f64, count: usize| {
+            let last = count - 1;
+            let a = ((from / step).floor().max(0.0) as usize).min(last - 1);
+            let b = ((to / step).ceil().max(0.0) as usize).clamp(a + 1, last);
+            a..b + 1
+        };
+        GridPart {
+            points: span(x_m.0, x_m.1, self.used_spacing_m(), self.points()),
+            samples: span(t_s.0, t_s.1, self.dt_s, self.steps()),
+        }
+    }
+}
+
 impl GridField {
     /// Generate the field for `conditions` (spectra, coherence) as sampled by `sampling`.
     pub fn generate(conditions: &WindConditions, sampling: &GridSampling) -> Result<GridField> {
+        let whole = GridPart {
+            points: 0..sampling.points(),
+            samples: 0..sampling.steps(),
+        };
+        GridField::generate_part(conditions, sampling, &whole)
+    }
+
+    /// The part `part` of the field of [`Self::generate`]: the recursion along the track runs
+    /// from the first point (its phases are drawn by point and line), the inverse FFTs (of the
+    /// sampling's length) are taken at the part's points only, and the part's samples kept, so
+    /// every value is the whole field's at the same point and sample, bit for bit.
+    pub fn generate_part(
+        conditions: &WindConditions,
+        sampling: &GridSampling,
+        part: &GridPart,
+    ) -> Result<GridField> {
         conditions.validate()?;
         sampling.validate("")?;
-        let (m, steps, n) = (sampling.points(), sampling.steps(), sampling.fft_len());
+        let n = sampling.fft_len();
         let s = sampling.used_spacing_m();
+        let (points, samples) = (part.points.clone(), part.samples.clone());
+        if points.is_empty() || points.end > sampling.points() {
+            return Err(Error::out_of_range(
+                "points",
+                points.end as f64,
+                format!("a non-empty range within the {} grid points", sampling.points()),
+                "points",
+            ));
+        }
+        if samples.len() < 2 || samples.end > sampling.steps() {
+            return Err(Error::out_of_range(
+                "samples",
+                samples.end as f64,
+                format!("at least two within the {} samples", sampling.steps()),
+                "samples",
+            ));
+        }
+        let (m, steps) = (points.len(), samples.len());
         let df = 1.0 / (n as f64 * sampling.dt_s);
         let lines = ((sampling.cutoff_hz / df).floor() as usize).clamp(1, n / 2 - 1);
         let fft = FftPlanner::<f64>::new().plan_fft_inverse(n);
         let mut field = GridField {
             spacing_m: s,
             dt_s: sampling.dt_s,
+            first_x_m: points.start as f64 * s,
+            first_t_s: samples.start as f64 * sampling.dt_s,
             points: m,
             steps,
             frequency_step_hz: df,
@@ -183,8 +253,8 @@ impl GridField {
             } else {
                 &mut field.w_m_s
             };
-            for j in 0..m {
-                for (l, (cl, &(amplitude, rho))) in c.iter_mut().zip(&lines_data).enumerate() {
+            for j in 0..points.end {
+                for (l, (cl, &(_, rho))) in c.iter_mut().zip(&lines_data).enumerate() {
                     let phase = TAU * stream.uniform_at((j * lines + l) as u64);
                     let e = Complex64::from_polar(1.0, phase);
                     *cl = if j == 0 {
@@ -192,12 +262,20 @@ impl GridField {
                     } else {
                         rho * *cl + (1.0 - rho * rho).max(0.0).sqrt() * e
                     };
-                    buffer[l + 1] = amplitude * *cl;
+                }
+                let Some(k) = j.checked_sub(points.start) else {
+                    continue;
+                };
+                for (b, (cl, &(amplitude, _))) in buffer[1..].iter_mut().zip(c.iter().zip(&lines_data)) {
+                    *b = amplitude * *cl;
                 }
                 buffer[0] = Complex64::new(0.0, 0.0);
                 buffer[lines + 1..].fill(Complex64::new(0.0, 0.0));
                 fft.process(&mut buffer);
-                for (v, b) in out[j * steps..(j + 1) * steps].iter_mut().zip(&buffer) {
+                for (v, b) in out[k * steps..(k + 1) * steps]
+                    .iter_mut()
+                    .zip(&buffer[samples.clone()])
+                {
                     *v = b.re;
                 }
             }
@@ -205,10 +283,11 @@ impl GridField {
         Ok(field)
     }
 
-    /// Grid position of along-track coordinate `x_m` (clamped to the grid).
+    /// Grid position of along-track coordinate `x_m` (m from the field's origin; clamped to the
+    /// points held).
     pub fn locate(&self, x_m: f64) -> GridPoint {
         let last = (self.points - 1) as f64;
-        let g = (x_m / self.spacing_m).clamp(0.0, last);
+        let g = ((x_m - self.first_x_m) / self.spacing_m).clamp(0.0, last);
         let index = (g as usize).min(self.points.saturating_sub(2));
         GridPoint {
             index,
@@ -220,10 +299,11 @@ impl GridField {
         }
     }
 
-    /// Interpolation in time: sample index and weight of the next sample at `t_s` (clamped).
+    /// Interpolation in time: sample index and weight of the next sample at `t_s` (clamped to
+    /// the samples held).
     pub fn time_weight(&self, t_s: f64) -> (usize, f64) {
         let last = (self.steps - 1) as f64;
-        let g = (t_s / self.dt_s).clamp(0.0, last);
+        let g = ((t_s - self.first_t_s) / self.dt_s).clamp(0.0, last);
         let p = (g as usize).min(self.steps - 2);
         (p, g - p as f64)
     }

@@ -3,10 +3,10 @@
 
 use super::free_dofs::{FreeDofs, free_mask};
 use super::setup::{
-    check_speed, check_time_step, monitor_nodes, pressed_start, run_duration_s, system_matrices,
+    check_speed, check_time_step, monitor_nodes, pressed_start, system_matrices,
 };
 use super::stability::LagBound;
-use crate::dynamics::aero::AeroLoad;
+use crate::dynamics::aero::{AeroLoad, FieldFrame};
 use crate::dynamics::catenary::Catenary;
 use crate::dynamics::config::{Config, Stepping};
 use crate::dynamics::integrator::Newmark;
@@ -59,17 +59,28 @@ pub struct Model {
 impl Model {
     /// Validate, build the catenary, shape-find it and assemble the system at `speed_m_s`.
     pub fn new(config: &Config, speed_m_s: f64) -> Result<Model> {
-        Model::build(config, speed_m_s, None)
+        Model::build(config, speed_m_s, None, None)
     }
 
     /// [`Self::new`], sharing the catenary of `base` (and the droppers' linearisation about
     /// it) when `config` describes the same one, instead of building a copy: the runs of a
     /// batch then read one set of element records (the same model as [`Self::new`] gives).
     pub fn new_like(config: &Config, speed_m_s: f64, base: &Model) -> Result<Model> {
-        Model::build(config, speed_m_s, Some(base))
+        Model::build(config, speed_m_s, Some(base), None)
     }
 
-    fn build(config: &Config, speed_m_s: f64, base: Option<&Model>) -> Result<Model> {
+    /// [`Self::new`] for a part of a longer line (a travelling window): its wind is the part
+    /// of the line's field that `frame` places it in.
+    pub fn in_line(config: &Config, speed_m_s: f64, frame: &FieldFrame) -> Result<Model> {
+        Model::build(config, speed_m_s, None, Some(*frame))
+    }
+
+    fn build(
+        config: &Config,
+        speed_m_s: f64,
+        base: Option<&Model>,
+        frame: Option<FieldFrame>,
+    ) -> Result<Model> {
         config.validate()?;
         check_speed(config, speed_m_s)?;
         check_time_step(config)?;
@@ -114,12 +125,11 @@ impl Model {
             dt_s: config.simulation.dt_s,
         };
         let aero = match &config.wind {
-            Some(w) => AeroLoad::for_catenary(
-                &catenary,
-                w,
-                config.line_geometry().length_m(),
-                run_duration_s(config, speed_m_s),
-            )?,
+            Some(w) => {
+                let frame = frame.unwrap_or_else(|| FieldFrame::of_line(config, speed_m_s));
+                let duration_s = config.run_duration_s(speed_m_s);
+                AeroLoad::for_catenary(&catenary, w, &frame, duration_s)?
+            }
             None => None,
         };
         let wind_load = aero.as_ref().map(|a| a.mean_load_n(n_cat));
@@ -245,7 +255,7 @@ impl Model {
 
     /// Duration of the run, s.
     pub fn duration_s(&self) -> f64 {
-        run_duration_s(&self.config, self.speed_m_s)
+        self.config.run_duration_s(self.speed_m_s)
     }
 
     /// Lateral position of the contact wire in running under pantograph `p` at time `t_s` for

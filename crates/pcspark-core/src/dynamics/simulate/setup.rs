@@ -16,13 +16,6 @@ use crate::limits;
 /// Steps per period of the head on the penalty spring, √(k_s/m_head)/2π, at least.
 const STEPS_PER_CONTACT_PERIOD: f64 = 20.0;
 
-/// Duration of a run of `config` at `speed_m_s`: until the trailing pantograph reaches the end.
-pub(super) fn run_duration_s(config: &Config, speed_m_s: f64) -> f64 {
-    let (start, end) = config.travel_m();
-    let last = config.train.pantograph_offsets_m.last().map_or(0.0, |&o| o);
-    (end - (start - last)) / speed_m_s
-}
-
 /// Nodes of the contact wire in running nearest to the supports and mid-spans of the
 /// evaluation window.
 pub(super) fn monitor_nodes(config: &Config, catenary: &Catenary) -> Vec<usize> {
