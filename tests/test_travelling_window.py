@@ -1,5 +1,5 @@
 """The travelling window from Python and the CLI: the 5 km example's file, a windowed run of the
-overlap line through its hand-over with both wires' records, and the window's errors."""
+overlap line through its hand-over with both wires' records, in wind, and the window's errors."""
 
 import json
 import subprocess
@@ -12,6 +12,7 @@ import pytest
 import pcspark
 from pcspark import dynamics
 from pcspark.errors import ConfigError, ParameterError
+from pcspark.wind import wind_overrides
 
 COARSE = {"element_length_m": 1.0, "dt_s": 2e-3, "vertical_plane": True}
 #: The overlap line through its overlap (495–660 m), windows of 2 recorded spans.
@@ -72,6 +73,10 @@ def test_bad_windows_name_their_key(window, message):
         pcspark.simulate("en50318_2002", 300.0, overrides={"simulation": {**COARSE, "travelling_window": window}})
 
 
-def test_wind_is_refused_with_a_window():
-    with pytest.raises(ConfigError, match="not available with \\[wind\\]"):
-        pcspark.simulate("en50318_2002", 300.0, overrides={"simulation": {**COARSE, "travelling_window": {}}, "wind": {"speed_m_s": 10.0}})
+def test_a_windowed_line_of_two_sections_runs_in_wind(runs):
+    _, calm = runs
+    windy = pcspark.simulate("line_overlap", 300.0, overrides={**WINDOWED, **wind_overrides("W3", seed=1)})
+    assert windy.info["windows"] == calm.info["windows"]
+    f, f_calm = windy.contact_total["force_n"].to_numpy(), calm.contact_total["force_n"].to_numpy()
+    assert f.shape == f_calm.shape and np.isfinite(f).all()
+    assert np.abs(f - f_calm).max() > 1.0

@@ -57,6 +57,17 @@ fn wire(l: f64, n: usize, t: f64, rho: f64) -> (Structure, Vec<usize>) {
     (s, nodes)
 }
 
+/// 20 m/s horizontal wind at 6 m over open country (z0 = 0.05 m), Davenport C = 16.
+fn open_country_20_m_s() -> WindConditions {
+    WindConditions {
+        mean_speed_m_s: 20.0,
+        attack_angle_rad: 0.0,
+        height_m: 6.0,
+        roughness_m: 0.05,
+        coherence_decay: 16.0,
+    }
+}
+
 /// The field frame of a line of `length_m` from x = 0, run for 1 s.
 fn frame(length_m: f64) -> FieldFrame {
     FieldFrame {
@@ -296,13 +307,7 @@ fn band_cross_psd(a: &[f64], b: &[f64], dt: f64, bands: &[(f64, f64)]) -> Vec<(f
 /// S·coh(d) where ρ ≈ 1 and below it where the field is incoherent over one spacing.
 #[test]
 fn field_has_target_spectra_and_coherence_through_the_interpolation() {
-    let c = WindConditions {
-        mean_speed_m_s: 20.0,
-        attack_angle_rad: 0.0,
-        height_m: 6.0,
-        roughness_m: 0.05,
-        coherence_decay: 16.0,
-    };
+    let c = open_country_20_m_s();
     let dt = 0.05;
     let n = 1 << 15;
     let sampling = GridSampling {
@@ -604,18 +609,12 @@ fn linear_cables_in_wind_take_one_pass_and_follow_the_converged_run() {
     }
 }
 
-/// One field for a whole line: the part a model spans (grid points 37..52, samples 100..900 of
+/// One field for a whole line: the part a model spans (grid points 36..52, samples 100..900 of
 /// a 2 km line's field) holds the whole field's values at the same points and samples, bit for
 /// bit, and is located and interpolated at the same positions and times.
 #[test]
 fn a_part_of_the_line_field_is_the_whole_field_there() {
-    let c = WindConditions {
-        mean_speed_m_s: 20.0,
-        attack_angle_rad: 0.0,
-        height_m: 6.0,
-        roughness_m: 0.05,
-        coherence_decay: 16.0,
-    };
+    let c = open_country_20_m_s();
     let line = GridSampling {
         length_m: 2000.0,
         spacing_m: 5.0,
