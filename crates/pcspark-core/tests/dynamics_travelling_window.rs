@@ -4,7 +4,7 @@
 //! the windows run side by side give the same records for any number of threads.
 
 use pcspark_core::dynamics::travelling_window::TravellingWindowConfig;
-use pcspark_core::dynamics::{Config, Model, Run, WindowedRun, en50318};
+use pcspark_core::dynamics::{Config, Model, Run, RunOutput, WindowedRun, en50318};
 
 fn data(name: &str) -> String {
     let path = format!(
@@ -115,6 +115,43 @@ fn travelling_window_follows_the_whole_line() {
     assert_eq!(x.len(), whole.dropper_force_range_n.len());
     assert!(x.windows(2).all(|p| p[0] < p[1]));
     assert!(o.dropper_force_range_n.iter().all(|r| r[0] <= r[1]));
+}
+
+/// In wind W3 (20 m/s, attack angle 60°) on the 30-span line in 3-D with the default window:
+/// one turbulent field for the whole line, every window sampling its own stretch and time of
+/// it; the windowed run is on the one model's time grid and the wind raises σ over calm air by
+/// more than 20 % in both. How far the windowed statistics are from the one model's is measured, not asserted
+/// (docs/dynamics.md, "In wind": beyond the calm test's tolerances in F_m, max and min).
+#[test]
+fn in_wind_the_windows_sample_the_line_field_and_raise_sigma() {
+    let mut calm = line_2002(30);
+    calm.simulation.vertical_plane = false;
+    let mut c = calm.clone();
+    let text = format!(
+        "{}\n[wind]\nspeed_m_s = 20.0\nattack_angle_deg = 60.0\nseed = 1\n",
+        data("en50318_2002")
+    );
+    c.wind = Config::from_toml(&text).expect("valid wind").wind;
+    let v = 300.0 / 3.6;
+    let whole = Run::new(&Model::new(&c, v).unwrap())
+        .unwrap()
+        .finish()
+        .unwrap();
+    let calm_whole = Run::new(&Model::new(&calm, v).unwrap())
+        .unwrap()
+        .finish()
+        .unwrap();
+    for o in [&mut c, &mut calm] {
+        o.simulation.travelling_window = Some(TravellingWindowConfig::default());
+    }
+    let windowed = WindowedRun::new(&c, v).unwrap().finish().unwrap().output;
+    let calm_windowed = WindowedRun::new(&calm, v).unwrap().finish().unwrap().output;
+    assert_eq!(windowed.time_s.len(), whole.time_s.len());
+    let sigma = |c: &Config, o: &RunOutput| en50318::statistics_of(c, o, 0).std_n;
+    let (one, win) = (sigma(&c, &whole), sigma(&c, &windowed));
+    let (one_calm, win_calm) = (sigma(&calm, &calm_whole), sigma(&calm, &calm_windowed));
+    assert!(one > 1.2 * one_calm, "one model: {one} against calm {one_calm}");
+    assert!(win > 1.2 * win_calm, "windowed: {win} against calm {win_calm}");
 }
 
 /// The windows are independent models run side by side on the rayon pool and joined in order:

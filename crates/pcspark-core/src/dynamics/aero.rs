@@ -198,7 +198,12 @@ impl AeroLoad {
             speed_m_s: conditions.mean_speed_m_s,
             along: [cos, sin],
             normal: [-sin, cos],
-            ramp_s: config.fluctuation_ramp_s,
+            // Only the line's start fades the gusts in; a window starts in them.
+            ramp_s: if frame.offset_s > 0.0 {
+                0.0
+            } else {
+                config.fluctuation_ramp_s
+            },
             offset_s: frame.offset_s,
             field,
         }))
@@ -221,8 +226,8 @@ impl AeroLoad {
         AeroLoad::new(&c.structure, &wires, config, frame, duration_s)
     }
 
-    /// Fade-in factor of the fluctuations at the model's time `t_s` (a model starts at rest,
-    /// whatever the line's time).
+    /// Fade-in factor of the fluctuations at the model's time `t_s` (1 throughout for a window
+    /// after the line's start, which starts in the gusts).
     fn ramp(&self, t_s: f64) -> f64 {
         if t_s >= self.ramp_s {
             1.0
@@ -305,6 +310,16 @@ impl AeroLoad {
     pub fn mean_load_n(&self, dofs: usize) -> Vec<f64> {
         let mut out = vec![0.0; dofs];
         self.add_forces(None, 0.0, false, 1.0, &mut out);
+        out
+    }
+
+    /// The nodal load the run starts in equilibrium with (wire at rest, t = 0), N per degree
+    /// of freedom: at the line's start the mean wind (the gusts fade in from there); later on
+    /// the line (a window) the wind of the line's field at that time, gusts included, so that
+    /// the window starts in the quasi-static state under the wind that blows then.
+    pub fn start_load_n(&self, dofs: usize) -> Vec<f64> {
+        let mut out = vec![0.0; dofs];
+        self.add_forces(None, 0.0, true, 1.0, &mut out);
         out
     }
 }

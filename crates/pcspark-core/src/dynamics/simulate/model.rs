@@ -132,7 +132,7 @@ impl Model {
             }
             None => None,
         };
-        let wind_load = aero.as_ref().map(|a| a.mean_load_n(n_cat));
+        let wind_load = aero.as_ref().map(|a| a.start_load_n(n_cat));
         let (u_start, head_z0_m) = pressed_start(
             config,
             &catenary,
