@@ -1,5 +1,5 @@
 //! Independent jobs 0..n run side by side on the rayon pool, their results taken one by one in
-//! order ([`OrderedJobs::next`]). At most as many jobs run at once as the pool has threads, and
+//! order ([`OrderedJobs::next_result`]). At most as many jobs run at once as the pool has threads, and
 //! at most twice that many results are ahead of the consumer, so the memory a job needs is held
 //! at most once per thread. A job's result depends on its index only, never on the thread that
 //! ran it, so the sequence of results is the same for any thread count.
@@ -63,7 +63,7 @@ impl<T: Send + 'static> OrderedJobs<T> {
     }
 
     /// The result of the next job in order (waiting for it), `None` once every result was taken.
-    pub fn next(&mut self) -> Option<T> {
+    pub fn next_result(&mut self) -> Option<T> {
         if self.next == self.count {
             return None;
         }
@@ -158,7 +158,7 @@ mod tests {
             });
             let got: Vec<usize> = pool.install(|| {
                 let mut jobs = OrderedJobs::new(12, job);
-                std::iter::from_fn(|| jobs.next()).collect()
+                std::iter::from_fn(|| jobs.next_result()).collect()
             });
             assert_eq!(got, (0..12).map(|k| k * k).collect::<Vec<_>>());
             let most = most.load(Ordering::SeqCst);
@@ -186,7 +186,7 @@ mod tests {
             None
         });
         let mut jobs = OrderedJobs::new(5, job);
-        assert_eq!(jobs.next(), Some(()));
+        assert_eq!(jobs.next_result(), Some(()));
         std::thread::sleep(std::time::Duration::from_millis(50));
         drop(jobs);
         let t = std::time::Instant::now();

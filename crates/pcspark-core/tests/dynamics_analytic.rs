@@ -191,7 +191,7 @@ fn static_sag_matches_the_elastic_catenary() {
 fn potential(s: &Structure, u: &[f64]) -> f64 {
     let mut e = 0.0;
     for bar in &s.bars {
-        let st = bar.state(&s.position(u, bar.nodes[0]), &s.position(u, bar.nodes[1]));
+        let st = s.bar_state(bar, u);
         let stretch = if st.slack { 0.0 } else { st.l_m - bar.l0_m };
         e += 0.5 * bar.ea_n * stretch * stretch / bar.l0_m;
     }

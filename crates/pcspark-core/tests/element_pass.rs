@@ -47,9 +47,8 @@ fn rotations(s: &Structure, u: &[f64], u_r: &[f64], c: &[f64]) -> Vec<f64> {
         .iter()
         .zip(c)
         .map(|(bar, &c)| {
-            let [a, b] = bar.nodes;
-            let n0 = bar.state(&s.position(u_r, a), &s.position(u_r, b)).n;
-            let n = bar.state(&s.position(u, a), &s.position(u, b)).n;
+            let n0 = s.bar_state(bar, u_r).n;
+            let n = s.bar_state(bar, u).n;
             let cross = [
                 n[1] * n0[2] - n[2] * n0[1],
                 n[2] * n0[0] - n[0] * n0[2],

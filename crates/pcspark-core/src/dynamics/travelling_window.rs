@@ -226,7 +226,7 @@ impl WindowedRun {
         if self.finished() {
             return Ok(());
         }
-        let records = self.jobs.next().ok_or_else(|| Error::Diverged {
+        let records = self.jobs.next_result().ok_or_else(|| Error::Diverged {
             time_s: self.simulated_s(),
             reason: format!("window {} of the travelling window was stopped", self.next),
         })??;
