@@ -293,3 +293,11 @@ def test_window_touching_the_default_end_names_the_window_key():
     overrides = {"catenary": {"spans": spans}, "simulation": {"evaluation_first_span": 2, "evaluation_spans": spans - 3}}
     with pytest.raises(ConfigError, match=r"simulation\.evaluation_spans.*leave at least 2"):
         dynamics.simulate("en50318_2002", 300.0, overrides=overrides)
+
+
+def test_a_wind_field_with_a_vanishing_cutoff_is_refused_by_name():
+    from pcspark.wind import WindConditions, wind_field
+
+    for cutoff in (5e-324, 1e-300, 0.0):
+        with pytest.raises(pcspark.ParameterError, match="cutoff_hz"):
+            wind_field(WindConditions(20.0), positions_m=[0.0, 10.0], duration_s=1.0, dt_s=0.05, frequencies=16, cutoff_hz=cutoff, seed=0)

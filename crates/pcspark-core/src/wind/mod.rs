@@ -200,8 +200,18 @@ fn add_cosine(series: &mut [f64], amplitude: f64, omega_dt: f64, phase: f64) {
     }
 }
 
+/// Lowest spectral cut-off, Hz (as the line field's): below it the lines' spacing underflows.
+pub const MIN_CUTOFF_HZ: f64 = 1e-6;
+
 fn validate_sampling(sampling: &WindSampling, positions_m: &[f64]) -> Result<()> {
-    check::positive("cutoff_hz", sampling.cutoff_hz, "Hz")?;
+    if !(sampling.cutoff_hz.is_finite() && sampling.cutoff_hz >= MIN_CUTOFF_HZ) {
+        return Err(Error::out_of_range(
+            "cutoff_hz",
+            sampling.cutoff_hz,
+            format!("[{MIN_CUTOFF_HZ}, inf)"),
+            "Hz",
+        ));
+    }
     check::positive("dt_s", sampling.dt_s, "s")?;
     if sampling.frequencies < 2 {
         return Err(Error::out_of_range(
