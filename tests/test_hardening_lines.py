@@ -187,3 +187,8 @@ def test_a_defect_fifty_km_along_the_line_runs_as_near_the_origin():
     assert far.info["window_m"] == (near.info["window_m"][0] + 50_000.0, near.info["window_m"][1] + 50_000.0)
     for key in ("mean_n", "std_n", "max_n", "min_n"):
         assert far.stats[0][key] == pytest.approx(near.stats[0][key], rel=1e-6, abs=1e-6)
+
+
+def test_split_current_names_a_force_too_small_for_a_finite_resistance():
+    with pytest.raises(ParameterError, match=r"forces_n .*force_n\[0\] = 5e-324 N"):
+        split_current(np.full((2, 5), 5e-324), 300.0, 3.6e8, 7e-6, 2.4e-8)

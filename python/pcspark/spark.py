@@ -172,7 +172,11 @@ def split_current(forces_n, current_a, hardness_pa, rho_strip_ohm_m, rho_wire_oh
     touching = f > 0.0
     conductance = np.zeros_like(f)
     if touching.any():
-        r = contact_resistance(f[touching], n_spots, hardness_pa, rho_strip_ohm_m, rho_wire_ohm_m, mu=mu)
+        try:
+            r = contact_resistance(f[touching], n_spots, hardness_pa, rho_strip_ohm_m, rho_wire_ohm_m, mu=mu)
+        except ParameterError as exc:
+            # contact_resistance names the forces of the touching points "force_n".
+            raise ParameterError(f"forces_n (the touching points' forces, in order): {exc}") from None
         if not (np.isfinite(r).all() and (r > 0.0).all()):
             raise ParameterError(
                 f"the contact resistance of hardness_pa = {hardness_pa!r:.40}, rho_strip_ohm_m = {rho_strip_ohm_m!r:.40}, "
