@@ -301,6 +301,10 @@ def wear_rates(
     return energies.with_columns(out) if out else energies
 
 
+#: Largest contact-wire section :func:`passes_until` takes, mm² (wires are 80–150 mm²).
+MAX_SECTION_MM2 = 1e4
+
+
 def passes_until(wire_wear_mm2_per_100k_passes, *, section_mm2: float, limit_mm2: float) -> np.ndarray:
     """Passes until the contact wire's section, ``section_mm2`` now, is worn down to
     ``limit_mm2`` at the wear rate of each place (which must wear: a rate of 0 is an error).
@@ -315,6 +319,8 @@ def passes_until(wire_wear_mm2_per_100k_passes, *, section_mm2: float, limit_mm2
         Smallest section allowed in service, mm² (the operator's limit), below ``section_mm2``.
     """
     section = positive("section_mm2", section_mm2, "mm^2")
+    if section > MAX_SECTION_MM2:
+        raise ParameterError(f"section_mm2 = {section} mm^2 is out of range: allowed (0, {MAX_SECTION_MM2:g}] mm^2 (contact wires are 80–150 mm^2)")
     lim = real("limit_mm2", limit_mm2, "mm^2")
     if not 0.0 <= lim < section:
         raise ParameterError(f"limit_mm2 = {lim} mm^2 is out of range: allowed [0, {section}) mm^2 (below section_mm2)")
