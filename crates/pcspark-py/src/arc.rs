@@ -101,15 +101,13 @@ impl PyArcModel {
         min_arc_s: f64,
         n_threads: Option<usize>,
     ) -> PyPcResult<Bound<'py, PyDict>> {
-        let series = ArcSeries {
-            start_s,
-            dt_s,
-            speed_m_s,
-            force_n: force_n.as_slice()?,
-            current_a: current_a.as_slice()?,
-            gap_m: gap_m.as_ref().map(|g| g.as_slice()).transpose()?,
-            position_m: position_m.as_ref().map(|x| x.as_slice()).transpose()?,
-        };
+        let series = arc_series(
+            (start_s, dt_s, speed_m_s),
+            &force_n,
+            &current_a,
+            &gap_m,
+            &position_m,
+        )?;
         let reps = Repetitions { seed, first, count };
         let model = spark.model();
         let (run, summary) = py.detach(|| {
@@ -144,6 +142,25 @@ impl PyArcModel {
         d.set_item("summary", s)?;
         Ok(d)
     }
+}
+
+/// The series of an arc run borrowed from numpy arrays: (start, step, speed) in s, s, m/s.
+pub(crate) fn arc_series<'a>(
+    (start_s, dt_s, speed_m_s): (f64, f64, f64),
+    force_n: &'a PyReadonlyArray1<'_, f64>,
+    current_a: &'a PyReadonlyArray1<'_, f64>,
+    gap_m: &'a Option<PyReadonlyArray1<'_, f64>>,
+    position_m: &'a Option<PyReadonlyArray1<'_, f64>>,
+) -> PyPcResult<ArcSeries<'a>> {
+    Ok(ArcSeries {
+        start_s,
+        dt_s,
+        speed_m_s,
+        force_n: force_n.as_slice()?,
+        current_a: current_a.as_slice()?,
+        gap_m: gap_m.as_ref().map(|g| g.as_slice()).transpose()?,
+        position_m: position_m.as_ref().map(|x| x.as_slice()).transpose()?,
+    })
 }
 
 /// The core's default arc parameters (the static voltage model), by keyword.

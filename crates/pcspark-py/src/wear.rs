@@ -1,10 +1,9 @@
 //! Bindings of `pcspark_core::wear`.
 
-use crate::arc::PyArcModel;
+use crate::arc::{PyArcModel, arc_series};
 use crate::errors::PyPcResult;
 use crate::spark::PySparkModel;
 use numpy::{IntoPyArray, PyReadonlyArray1};
-use pcspark_core::arc::ArcSeries;
 use pcspark_core::spark::rate::Repetitions;
 use pcspark_core::wear::{self, BurningInterval, WearParameters};
 use pyo3::prelude::*;
@@ -37,15 +36,13 @@ fn wear_energies<'py>(
     friction_coefficient: f64,
     n_threads: Option<usize>,
 ) -> PyPcResult<Bound<'py, PyDict>> {
-    let series = ArcSeries {
-        start_s,
-        dt_s,
-        speed_m_s,
-        force_n: force_n.as_slice()?,
-        current_a: current_a.as_slice()?,
-        gap_m: gap_m.as_ref().map(|g| g.as_slice()).transpose()?,
-        position_m: position_m.as_ref().map(|x| x.as_slice()).transpose()?,
-    };
+    let series = arc_series(
+        (start_s, dt_s, speed_m_s),
+        &force_n,
+        &current_a,
+        &gap_m,
+        &position_m,
+    )?;
     let (rep, start, duration) = (
         arc_repetition.as_slice()?,
         arc_start_s.as_slice()?,
