@@ -3,6 +3,8 @@
 
 import json
 
+import numpy as np
+import polars as pl
 import pytest
 from click.testing import CliRunner
 
@@ -52,6 +54,28 @@ def test_windy_run_reports_blow_off_and_lateral_contact_position():
     lat = r.wind.contact_lateral
     assert lat.columns == ["time_s", "pantograph", "x_m", "lateral_m"] and lat.height == r.contact.height
     assert r.stats[0]["std_n"] != calm.stats[0]["std_n"]
+
+
+def test_windowed_run_reports_the_wind_of_the_line():
+    """A run window after window reports the same wind outputs as one model: every monitored
+    point of the line's evaluation window, from the window modelling it at each step; in steady
+    wind the mid-span blow-off is quasi-static, so it matches one model's."""
+    ov = coarse(wind_overrides("W6", seed=1))
+    ov["wind"]["turbulence"] = "none"
+    ov["catenary"]["spans"] = 14
+    ov["simulation"].update(evaluation_spans=10)
+    one = pcspark.simulate("en50318_2002", 300.0, overrides=ov)
+    ov["simulation"]["travelling_window"] = {"spans": 3, "run_in_spans": 3, "run_out_spans": 3}
+    win = pcspark.simulate("en50318_2002", 300.0, overrides=ov)
+    assert win.info["windows"] > 1 and win.wind is not None
+    assert win.wind.info == one.wind.info
+    a, b = one.wind.displacements, win.wind.displacements
+    assert b["x_m"].to_list() == a["x_m"].to_list() and b["location"].to_list() == a["location"].to_list()
+    assert all(b[c].is_finite().all() for c in b.columns if c.endswith("_m") and c != "x_m")
+    mid = pl.col("location") == "mid-span"
+    lateral = b.filter(mid)["mean_lateral_m"].to_numpy() / a.filter(mid)["mean_lateral_m"].to_numpy()
+    assert np.all(np.abs(lateral - 1.0) < 0.03), lateral
+    assert win.wind.contact_lateral.height == win.contact_total.height
 
 
 def test_working_width_warning():

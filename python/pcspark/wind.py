@@ -270,7 +270,8 @@ class WindResult:
     point on the head). ``displacements``: per monitored contact-wire point (supports and
     mid-spans of the evaluation window) the mean and RMS (about the mean) of the lateral and
     vertical displacement from the calm static state, over the time the leading pantograph is in
-    the evaluation window (the samples of the contact-force statistics).
+    the evaluation window (the samples of the contact-force statistics); in a run window after
+    window, over those of these steps whose recording window models the point.
     ``warnings``: the contact point leaving the head's working width (dewirement risk).
     """
 
@@ -293,7 +294,8 @@ def wind_result(raw: dict, t_s: np.ndarray, position_m: list, window_m: tuple[fl
         ]
     )
     xs = np.asarray(raw["monitor_x_m"])
-    # Monitored points alternate support, mid-span, support, ... along the window.
+    # Monitored points alternate support, mid-span, support, ... along the window. A windowed
+    # run records a point while the window recording the step models it (NaN at other steps).
     kind = ["support" if k % 2 == 0 else "mid-span" for k in range(xs.size)]
     lead = np.asarray(position_m[0])
     inside = (lead >= window_m[0]) & (lead <= window_m[1])
@@ -303,11 +305,11 @@ def wind_result(raw: dict, t_s: np.ndarray, position_m: list, window_m: tuple[fl
         {
             "x_m": xs,
             "location": kind,
-            "mean_lateral_m": ys.mean(axis=1),
-            "rms_lateral_m": ys.std(axis=1),
-            "mean_vertical_m": zs.mean(axis=1),
-            "rms_vertical_m": zs.std(axis=1),
-            "max_abs_lateral_m": np.abs(ys).max(axis=1),
+            "mean_lateral_m": np.nanmean(ys, axis=1),
+            "rms_lateral_m": np.nanstd(ys, axis=1),
+            "mean_vertical_m": np.nanmean(zs, axis=1),
+            "rms_vertical_m": np.nanstd(zs, axis=1),
+            "max_abs_lateral_m": np.nanmax(np.abs(ys), axis=1),
         }
     )
     half = 0.5 * raw["working_width_m"]

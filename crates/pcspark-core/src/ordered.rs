@@ -191,7 +191,10 @@ mod tests {
         drop(jobs);
         let t = std::time::Instant::now();
         while stopped.load(Ordering::SeqCst) < started.load(Ordering::SeqCst) {
-            assert!(t.elapsed().as_secs() < 5, "a running job did not see the flag");
+            assert!(
+                t.elapsed().as_secs() < 5,
+                "a running job did not see the flag"
+            );
             std::thread::sleep(std::time::Duration::from_millis(1));
         }
         assert!(started.load(Ordering::SeqCst) <= rayon::current_num_threads());

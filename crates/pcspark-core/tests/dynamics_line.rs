@@ -78,7 +78,11 @@ fn a_line_kilometres_along_runs_as_at_the_origin() {
     far.catenary.start_m = 20_000.0;
     let v = 300.0 / 3.6;
     let (near, far) = (Model::new(&c, v).unwrap(), Model::new(&far, v).unwrap());
-    assert!(far.catenary.shape_residual_n < 1e-2, "{}", far.catenary.shape_residual_n);
+    assert!(
+        far.catenary.shape_residual_n < 1e-2,
+        "{}",
+        far.catenary.shape_residual_n
+    );
     let a = Run::new(&near).unwrap().finish().unwrap();
     let b = Run::new(&far).unwrap().finish().unwrap();
     assert_eq!(a.time_s.len(), b.time_s.len());
@@ -224,10 +228,26 @@ fn a_run_that_never_reaches_the_evaluation_window_is_refused_by_name() {
         Config::from_toml(&toml::to_string(&t).expect("writes"))
     };
     let (a, b) = Config::from_toml(text).expect("shipped").window_m();
-    assert!(with("end_m", 0.5 * (a + b)).is_ok(), "a run ending inside the window");
-    let message = with("end_m", a - 10.0).expect_err("ends before the window").to_string();
-    assert!(message.contains("simulation.end_m") && message.contains("without a sample"), "{message}");
-    let message = with("start_m", b + 10.0).expect_err("starts after the window").to_string();
-    assert!(message.contains("simulation.start_m") && message.contains("without a sample"), "{message}");
-    assert!(with("end_m", a + 1.0).is_ok(), "a run into the window is accepted");
+    assert!(
+        with("end_m", 0.5 * (a + b)).is_ok(),
+        "a run ending inside the window"
+    );
+    let message = with("end_m", a - 10.0)
+        .expect_err("ends before the window")
+        .to_string();
+    assert!(
+        message.contains("simulation.end_m") && message.contains("without a sample"),
+        "{message}"
+    );
+    let message = with("start_m", b + 10.0)
+        .expect_err("starts after the window")
+        .to_string();
+    assert!(
+        message.contains("simulation.start_m") && message.contains("without a sample"),
+        "{message}"
+    );
+    assert!(
+        with("end_m", a + 1.0).is_ok(),
+        "a run into the window is accepted"
+    );
 }

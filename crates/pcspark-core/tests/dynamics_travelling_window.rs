@@ -150,8 +150,14 @@ fn in_wind_the_windows_sample_the_line_field_and_raise_sigma() {
     let sigma = |c: &Config, o: &RunOutput| en50318::statistics_of(c, o, 0).std_n;
     let (one, win) = (sigma(&c, &whole), sigma(&c, &windowed));
     let (one_calm, win_calm) = (sigma(&calm, &calm_whole), sigma(&calm, &calm_windowed));
-    assert!(one > 1.2 * one_calm, "one model: {one} against calm {one_calm}");
-    assert!(win > 1.2 * win_calm, "windowed: {win} against calm {win_calm}");
+    assert!(
+        one > 1.2 * one_calm,
+        "one model: {one} against calm {one_calm}"
+    );
+    assert!(
+        win > 1.2 * win_calm,
+        "windowed: {win} against calm {win_calm}"
+    );
 }
 
 /// The windows are independent models run side by side on the rayon pool and joined in order:
@@ -171,8 +177,15 @@ fn windows_give_the_same_records_on_any_number_of_threads() {
     let one = on(1);
     assert_eq!(one.windows, 4);
     assert!(one.output.contact_force_n[0].iter().any(|&f| f > 100.0));
+    assert!(one.output.monitor_lateral_m.iter().flatten().any(|y| y.is_nan()));
+    // Compared as printed: the same text is the same bits, and the monitored points' NaN (steps
+    // whose window does not model them) compare equal.
+    let one = format!("{one:?}");
     for threads in [2, 3] {
-        assert!(on(threads) == one, "{threads} threads differ from one");
+        assert!(
+            format!("{:?}", on(threads)) == one,
+            "{threads} threads differ from one"
+        );
     }
 }
 

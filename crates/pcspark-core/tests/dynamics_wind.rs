@@ -626,7 +626,10 @@ fn a_part_of_the_line_field_is_the_whole_field_there() {
     };
     let whole = GridField::generate(&c, &line).unwrap();
     let part = line.part((183.0, 257.0), (2.0, 17.99));
-    assert_eq!((part.points.clone(), part.samples.clone()), (36..53, 100..901));
+    assert_eq!(
+        (part.points.clone(), part.samples.clone()),
+        (36..53, 100..901)
+    );
     let p = GridField::generate_part(&c, &line, &part).unwrap();
     assert_eq!((p.points, p.steps), (17, 801));
     for (k, j) in part.points.clone().enumerate() {
@@ -638,7 +641,10 @@ fn a_part_of_the_line_field_is_the_whole_field_there() {
             whole.velocity_m_s(whole.locate(x), whole.time_weight(t)),
             p.velocity_m_s(p.locate(x), p.time_weight(t)),
         );
-        assert!((a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12, "{a:?} {b:?}");
+        assert!(
+            (a.0 - b.0).abs() < 1e-12 && (a.1 - b.1).abs() < 1e-12,
+            "{a:?} {b:?}"
+        );
     }
     assert!(whole.u_series(40).iter().any(|&u| u.abs() > 0.5));
 }

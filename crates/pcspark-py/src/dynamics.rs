@@ -3,7 +3,7 @@
 
 use crate::errors::PyPcResult;
 use numpy::{IntoPyArray, PyReadonlyArray1};
-use pcspark_core::dynamics::aero::AeroLoad;
+use pcspark_core::dynamics::aero::WindSummary;
 use pcspark_core::dynamics::catenary::Dropper;
 use pcspark_core::dynamics::{
     Batch, Config, Model, Run, RunOutput, WindowedRun, build_models, en50318, factor_groups,
@@ -101,7 +101,6 @@ fn stats_dict<'py>(py: Python<'py>, s: &en50318::Statistics) -> PyResult<Bound<'
 fn output_dict<'py>(
     py: Python<'py>,
     m: &Summary<'_>,
-    aero: Option<&AeroLoad>,
     out: RunOutput,
 ) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -133,11 +132,11 @@ fn output_dict<'py>(
     d.set_item("iterations", out.iterations.into_pyarray(py))?;
     d.set_item("converged_steps", out.converged_steps)?;
     d.set_item("iterated_bar_steps", out.iterated_bar_steps)?;
-    if let Some(aero) = aero {
+    if let Some(wind) = WindSummary::of_line(m.config, m.speed_m_s) {
         let w = PyDict::new(py);
-        w.set_item("speed_at_wires_m_s", aero.speed_m_s)?;
+        w.set_item("speed_at_wires_m_s", wind.speed_at_wires_m_s)?;
         w.set_item("working_width_m", m.config.pantograph.working_width_m)?;
-        if let Some(f) = &aero.field {
+        if let Some(f) = &wind.field {
             w.set_item("field_points", f.points)?;
             w.set_item("field_spacing_m", f.spacing_m)?;
             w.set_item("field_dt_s", f.dt_s)?;
@@ -180,12 +179,7 @@ fn dynamics_simulate<'py>(
         py.check_signals()?;
     }
     let out = run.output;
-    Ok(output_dict(
-        py,
-        &Summary::of_model(&model),
-        model.aero.as_ref(),
-        out,
-    )?)
+    Ok(output_dict(py, &Summary::of_model(&model), out)?)
 }
 
 /// A run window after window (`simulation.travelling_window`): progress and Ctrl-C between
@@ -216,7 +210,7 @@ fn windowed<'py>(
         speed_m_s,
         windows: line.windows,
     };
-    Ok(output_dict(py, &summary, None, line.output)?)
+    Ok(output_dict(py, &summary, line.output)?)
 }
 
 /// Runs of every `config_tomls` entry at `speed_kmh`, batched by shared factorisation of K_eff
@@ -271,12 +265,7 @@ fn dynamics_simulate_many<'py>(
         .zip(outputs)
         .map(|(m, out)| {
             let summary = Summary::of_model(m);
-            Ok(output_dict(
-                py,
-                &summary,
-                m.aero.as_ref(),
-                out.unwrap_or_default(),
-            )?)
+            Ok(output_dict(py, &summary, out.unwrap_or_default())?)
         })
         .collect()
 }

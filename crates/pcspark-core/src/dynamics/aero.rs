@@ -115,6 +115,53 @@ impl FieldFrame {
     }
 }
 
+/// What a run reports of its wind: the mean speed at the wires and the grid of the line's
+/// turbulent field (the whole line's, for one model as for a windowed run).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WindSummary {
+    /// Mean wind speed U at the wires, m/s.
+    pub speed_at_wires_m_s: f64,
+    /// The line's field grid (`None` for steady wind).
+    pub field: Option<FieldGrid>,
+}
+
+/// The grid the line's turbulent field is tabulated on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldGrid {
+    /// Number of points along the line.
+    pub points: usize,
+    /// Spacing of the points, m.
+    pub spacing_m: f64,
+    /// Time step of the tabulated series, s.
+    pub dt_s: f64,
+    /// Frequency-line spacing, Hz.
+    pub frequency_step_hz: f64,
+}
+
+impl WindSummary {
+    /// The wind on the line of `config` run at `speed_m_s`; `None` in calm air.
+    pub fn of_line(config: &Config, speed_m_s: f64) -> Option<WindSummary> {
+        let wind = config.wind.as_ref().filter(|w| w.active())?;
+        let field = match wind.turbulence {
+            Turbulence::None => None,
+            Turbulence::Kaimal => {
+                let frame = FieldFrame::of_line(config, speed_m_s);
+                let s = wind.sampling_for(frame.length_m, frame.duration_s);
+                Some(FieldGrid {
+                    points: s.points(),
+                    spacing_m: s.used_spacing_m(),
+                    dt_s: s.dt_s,
+                    frequency_step_hz: s.used_frequency_step_hz(),
+                })
+            }
+        };
+        Some(WindSummary {
+            speed_at_wires_m_s: wind.conditions().mean_speed_m_s,
+            field,
+        })
+    }
+}
+
 /// The wind load on the wires of a structure.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AeroLoad {
@@ -150,7 +197,9 @@ impl AeroLoad {
             Turbulence::None => None,
             Turbulence::Kaimal => {
                 let line = config.sampling_for(frame.length_m, frame.duration_s);
-                let xs = wires.iter().flat_map(|(n, _)| n.iter().map(|&i| s.coords[i][0]));
+                let xs = wires
+                    .iter()
+                    .flat_map(|(n, _)| n.iter().map(|&i| s.coords[i][0]));
                 let (a, b) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
                     (a.min(x), b.max(x))
                 });
@@ -217,7 +266,10 @@ impl AeroLoad {
         frame: &FieldFrame,
         duration_s: f64,
     ) -> Result<Option<AeroLoad>> {
-        let contact = c.contact_wires.iter().map(|w| (&w[..], &config.contact_wire));
+        let contact = c
+            .contact_wires
+            .iter()
+            .map(|w| (&w[..], &config.contact_wire));
         let messenger = c
             .messenger_wires
             .iter()

@@ -559,9 +559,7 @@ impl Structure {
     pub fn tangent_blocks(&self, u: &[f64]) -> Vec<[[f64; 3]; 3]> {
         self.bars
             .iter()
-            .map(|bar| {
-                bar.tangent_block(&self.bar_state(bar, u))
-            })
+            .map(|bar| bar.tangent_block(&self.bar_state(bar, u)))
             .collect()
     }
 

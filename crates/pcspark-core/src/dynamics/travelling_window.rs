@@ -18,7 +18,7 @@ use super::aero::FieldFrame;
 use super::catenary::Dropper;
 use super::config::Config;
 use super::line::{LineGeometry, SAME_SUPPORT_M};
-use super::simulate::{Model, Run, RunOutput};
+use super::simulate::{Model, Run, RunOutput, monitor_positions_m};
 pub use super::travelling_window_config::TravellingWindowConfig;
 use crate::check;
 use crate::error::{Error, Result};
@@ -163,6 +163,7 @@ impl WindowedRun {
         let windows = plan(config, &w, speed_m_s)?;
         let pantographs = config.train.pantograph_offsets_m.len();
         let supports = config.line_geometry().supports;
+        let monitors = monitor_positions_m(config);
         let output = RunOutput {
             support_x_m: supports[1..supports.len() - 1]
                 .iter()
@@ -177,6 +178,9 @@ impl WindowedRun {
             gap_m: vec![Vec::new(); pantographs],
             frame_displacement_m: vec![Vec::new(); pantographs],
             contact_lateral_m: vec![Vec::new(); pantographs],
+            monitor_lateral_m: vec![Vec::new(); monitors.len()],
+            monitor_vertical_m: vec![Vec::new(); monitors.len()],
+            monitor_x_m: monitors,
             ..Default::default()
         };
         let plan = Arc::new(Plan {
@@ -310,6 +314,24 @@ impl WindowedRun {
             match local {
                 Some(j) => uplift.extend_from_slice(&out.support_uplift_m[j][from..to]),
                 None => uplift.resize(uplift.len() + (to - from), 0.0),
+            }
+        }
+        let half_element_m = 0.5 * self.plan.config.simulation.element_length_m;
+        for (k, x) in o.monitor_x_m.iter().enumerate() {
+            let local = out
+                .monitor_x_m
+                .iter()
+                .position(|&y| (y - x).abs() <= half_element_m);
+            let (lateral, vertical) = (&mut o.monitor_lateral_m[k], &mut o.monitor_vertical_m[k]);
+            match local {
+                Some(j) => {
+                    lateral.extend_from_slice(&out.monitor_lateral_m[j][from..to]);
+                    vertical.extend_from_slice(&out.monitor_vertical_m[j][from..to]);
+                }
+                None => {
+                    lateral.resize(lateral.len() + (to - from), f64::NAN);
+                    vertical.resize(vertical.len() + (to - from), f64::NAN);
+                }
             }
         }
         let (a, b) = w.droppers_m;

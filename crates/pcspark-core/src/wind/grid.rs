@@ -149,6 +149,11 @@ impl GridSampling {
             .min(2.0 * MAX_FFT_LEN as f64) as usize;
         n.next_power_of_two()
     }
+
+    /// Frequency-line spacing used, 1/(N·Δt) with N the FFT length, Hz.
+    pub fn used_frequency_step_hz(&self) -> f64 {
+        1.0 / (self.fft_len() as f64 * self.dt_s)
+    }
 }
 
 /// The points and samples of a sampling's field that one model needs.
@@ -206,7 +211,10 @@ impl GridField {
             return Err(Error::out_of_range(
                 "points",
                 points.end as f64,
-                format!("a non-empty range within the {} grid points", sampling.points()),
+                format!(
+                    "a non-empty range within the {} grid points",
+                    sampling.points()
+                ),
                 "points",
             ));
         }
@@ -219,7 +227,7 @@ impl GridField {
             ));
         }
         let (m, steps) = (points.len(), samples.len());
-        let df = 1.0 / (n as f64 * sampling.dt_s);
+        let df = sampling.used_frequency_step_hz();
         let lines = ((sampling.cutoff_hz / df).floor() as usize).clamp(1, n / 2 - 1);
         let fft = FftPlanner::<f64>::new().plan_fft_inverse(n);
         let mut field = GridField {
@@ -266,7 +274,9 @@ impl GridField {
                 let Some(k) = j.checked_sub(points.start) else {
                     continue;
                 };
-                for (b, (cl, &(amplitude, _))) in buffer[1..].iter_mut().zip(c.iter().zip(&lines_data)) {
+                for (b, (cl, &(amplitude, _))) in
+                    buffer[1..].iter_mut().zip(c.iter().zip(&lines_data))
+                {
                     *b = amplitude * *cl;
                 }
                 buffer[0] = Complex64::new(0.0, 0.0);

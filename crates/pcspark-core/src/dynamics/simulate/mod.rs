@@ -24,6 +24,7 @@ pub use batch::{Batch, build_models, factor_groups, simulate_many};
 pub use model::Model;
 pub use output::RunOutput;
 pub use run::Run;
+pub(crate) use setup::monitor_positions_m;
 
 use crate::dynamics::config::Config;
 use crate::error::Result;

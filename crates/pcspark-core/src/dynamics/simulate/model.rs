@@ -2,9 +2,7 @@
 //! the pantographs, the constant system matrices (K_eff) and what the stepping needs of them.
 
 use super::free_dofs::{FreeDofs, free_mask};
-use super::setup::{
-    check_speed, check_time_step, monitor_nodes, pressed_start, system_matrices,
-};
+use super::setup::{check_speed, check_time_step, monitor_nodes, pressed_start, system_matrices};
 use super::stability::LagBound;
 use crate::dynamics::aero::{AeroLoad, FieldFrame};
 use crate::dynamics::catenary::Catenary;

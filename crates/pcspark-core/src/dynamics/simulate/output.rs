@@ -37,11 +37,13 @@ pub struct RunOutput {
     pub iterations: Vec<u32>,
     /// Per pantograph: lateral position of the contact point (stagger plus blow-off), m.
     pub contact_lateral_m: Vec<Vec<f64>>,
-    /// Along-track position of each monitored contact-wire node ([`super::Model::monitor_nodes`]), m.
+    /// Along-track position of each monitored contact-wire node ([`super::Model::monitor_nodes`];
+    /// a windowed run: the support or mid-span the windows' nodes are nearest to), m.
     pub monitor_x_m: Vec<f64>,
-    /// Per monitored node: lateral displacement from the calm static state, m.
+    /// Per monitored node: lateral displacement from the calm static state, m (a windowed run:
+    /// NaN at the steps whose recording window does not model the node).
     pub monitor_lateral_m: Vec<Vec<f64>>,
-    /// Per monitored node: vertical displacement from the calm static state, m.
+    /// Per monitored node: vertical displacement from the calm static state, m (NaN as above).
     pub monitor_vertical_m: Vec<Vec<f64>>,
     /// Steps of a one-pass run iterated to convergence instead, because more than
     /// [`super::stability::LagBound::max_iterated`] cable bars had rotated beyond the one-pass stability bound

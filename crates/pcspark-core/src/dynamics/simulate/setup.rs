@@ -19,14 +19,9 @@ const STEPS_PER_CONTACT_PERIOD: f64 = 20.0;
 /// Nodes of the contact wire in running nearest to the supports and mid-spans of the
 /// evaluation window.
 pub(super) fn monitor_nodes(config: &Config, catenary: &Catenary) -> Vec<usize> {
-    let (first, spans) = (
-        config.simulation.evaluation_first_span,
-        config.simulation.evaluation_spans,
-    );
-    let line = config.line_geometry();
     let s = &catenary.structure;
-    (0..=2 * spans)
-        .map(|k| line.x_at(first as f64 + 0.5 * k as f64))
+    monitor_positions_m(config)
+        .into_iter()
         .map(|x| {
             *catenary.contact_wires[catenary.running_wire(x)]
                 .iter()
@@ -37,6 +32,18 @@ pub(super) fn monitor_nodes(config: &Config, catenary: &Catenary) -> Vec<usize> 
                 })
                 .expect("a wire has nodes")
         })
+        .collect()
+}
+
+/// The supports and mid-spans of the evaluation window, in order along the line, m.
+pub(crate) fn monitor_positions_m(config: &Config) -> Vec<f64> {
+    let (first, spans) = (
+        config.simulation.evaluation_first_span,
+        config.simulation.evaluation_spans,
+    );
+    let line = config.line_geometry();
+    (0..=2 * spans)
+        .map(|k| line.x_at(first as f64 + 0.5 * k as f64))
         .collect()
 }
 
