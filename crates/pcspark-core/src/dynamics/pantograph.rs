@@ -90,6 +90,19 @@ impl Pantograph {
         }
     }
 
+    /// Static stiffness of the whole chain from the head to the roof (its springs in series), N/m.
+    pub fn static_stiffness_n_m(&self) -> f64 {
+        1.0 / self.stiffness_n_m.iter().map(|k| 1.0 / k).sum::<f64>()
+    }
+
+    /// Keep the roof's height when the head starts `dz_m` above the head of the reference
+    /// configuration (the line's start, for a model of part of a line): there the chain,
+    /// compressed by the uplift F at the reference, is stretched by dz and the head presses
+    /// with F − k_static·dz, which becomes this pantograph's constant load.
+    pub fn keep_roof_height(&mut self, dz_m: f64) {
+        self.uplift_n -= self.static_stiffness_n_m() * dz_m;
+    }
+
     /// Constant external load: uplift on the lowest mass plus the static spring preload.
     pub fn add_load(&self, load: &mut [f64]) {
         let n = self.levels();
@@ -124,5 +137,44 @@ mod tests {
         let mut load = [0.0; 2];
         p.add_load(&mut load);
         assert_eq!(load, [120.0, 0.0]);
+    }
+
+    /// A three-level chain whose head is held dz above the reference, its frames free: the
+    /// head's contact force from the chain's own balance is the kept-roof uplift F − k_static·dz.
+    #[test]
+    fn a_head_started_above_the_reference_presses_with_the_stretched_chain() {
+        let cfg = PantographConfig {
+            masses_kg: vec![6.0, 9.0, 17.0],
+            stiffness_n_m: vec![7000.0, 14000.0, 80.0],
+            damping_n_s_m: vec![0.0, 0.0, 70.0],
+            static_uplift_n: 120.0,
+            aero_uplift_n_h2_km2: 0.0,
+            working_width_m: 1.2,
+        };
+        let reference = Pantograph::new(&cfg, 120.0, 0.0, 0);
+        let dz = 0.03;
+        // Frames 1, 2 in balance with the head at dz: K[1..,1..] q[1..] = load[1..] − K[1..,0] dz.
+        let mut k = [[0.0; 3]; 3];
+        for (i, j, v) in reference.chain_triplets(&reference.stiffness_n_m) {
+            k[i][j] += v;
+        }
+        let mut load = [0.0; 3];
+        reference.add_load(&mut load);
+        let (b1, b2) = (load[1] - k[1][0] * dz, load[2] - k[2][0] * dz);
+        let det = k[1][1] * k[2][2] - k[1][2] * k[2][1];
+        let q = [
+            dz,
+            (b1 * k[2][2] - k[1][2] * b2) / det,
+            (k[1][1] * b2 - k[2][1] * b1) / det,
+        ];
+        let contact_n = load[0] - (k[0][0] * q[0] + k[0][1] * q[1] + k[0][2] * q[2]);
+        let mut kept = reference.clone();
+        kept.keep_roof_height(dz);
+        assert!(
+            (kept.uplift_n - contact_n).abs() < 1e-9,
+            "{} against {contact_n}",
+            kept.uplift_n
+        );
+        assert!(contact_n < 120.0 - 2.0, "the roof spring pulls the head down: {contact_n}");
     }
 }

@@ -4,7 +4,9 @@
 //! The line is run window after window. Window k models the spans from `run_in_spans` (plus the
 //! train's length) before its *recorded* spans to `run_out_spans` after them, anchored at both
 //! cut ends with the sections' tensions ([`Config::restricted`]); the train starts there
-//! pressed on the wire at rest ([`super::simulate::Model`]'s pressed start), runs in, and the
+//! pressed on the wire at rest ([`super::simulate::Model`]'s pressed start), its pantographs'
+//! roof at the height it has at the line's start (a pantograph whose head starts higher than at
+//! the line's start presses less by its static stiffness times the difference), runs in, and the
 //! records of the steps whose leading pantograph is in the recorded spans are kept. The windows'
 //! recorded spans tile the line, and every window starts on the whole line's time grid, so the
 //! joined records are one run's: one sample per step of `simulation.dt_s`, in order.
@@ -18,13 +20,13 @@ use super::aero::FieldFrame;
 use super::catenary::Dropper;
 use super::config::Config;
 use super::line::{LineGeometry, SAME_SUPPORT_M};
-use super::simulate::{Model, Run, RunOutput, monitor_positions_m};
+use super::simulate::{LinePart, Model, Run, RunOutput, monitor_positions_m};
 pub use super::travelling_window_config::TravellingWindowConfig;
 use crate::check;
 use crate::error::{Error, Result};
 use crate::ordered::OrderedJobs;
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 
 /// One window: its spans and the global steps it records.
 #[derive(Debug, Clone, PartialEq)]
@@ -57,6 +59,11 @@ struct Plan {
     config: Config,
     speed_m_s: f64,
     windows: Vec<Window>,
+    /// The first window's model, built with the plan (its job takes it).
+    first_model: Mutex<Option<Model>>,
+    /// Initial head height of each pantograph at the line's start (the first window's), m: every
+    /// later window's pantographs keep the roof height it gives.
+    line_heads_m: Vec<f64>,
 }
 
 /// Simulated time a window's run advances between two looks at the stop flag, s.
@@ -67,12 +74,15 @@ impl Plan {
     /// model is dropped before the records are returned.
     fn run_window(&self, k: usize, stop: &AtomicBool) -> Option<Result<WindowRecords>> {
         let run = || -> Result<Option<WindowRecords>> {
-            let w = &self.windows[k];
-            let frame = FieldFrame {
-                offset_s: w.first_step as f64 * self.config.simulation.dt_s,
-                ..FieldFrame::of_line(&self.config, self.speed_m_s)
+            let first = if k == 0 {
+                self.first_model.lock().map_or(None, |mut m| m.take())
+            } else {
+                None
             };
-            let model = Model::in_line(&self.window_config(w)?, self.speed_m_s, &frame)?;
+            let model = match first {
+                Some(m) => m,
+                None => self.window_model(k, Some(&self.line_heads_m))?,
+            };
             let mut run = Run::new(&model)?;
             while !run.finished() {
                 if stop.load(Ordering::Relaxed) {
@@ -91,6 +101,21 @@ impl Plan {
             }))
         };
         run().transpose()
+    }
+
+    /// The model of window `k`: its spans, its part of the line's wind field and, with
+    /// `line_heads_m`, the roof height of the line's start.
+    fn window_model(&self, k: usize, line_heads_m: Option<&[f64]>) -> Result<Model> {
+        let w = &self.windows[k];
+        let frame = FieldFrame {
+            offset_s: w.first_step as f64 * self.config.simulation.dt_s,
+            ..FieldFrame::of_line(&self.config, self.speed_m_s)
+        };
+        let part = LinePart {
+            frame,
+            line_heads_m,
+        };
+        Model::in_line(&self.window_config(w)?, self.speed_m_s, &part)
     }
 
     /// The configuration of window `w`: its spans, its travel on the line's time grid.
@@ -183,11 +208,17 @@ impl WindowedRun {
             monitor_x_m: monitors,
             ..Default::default()
         };
-        let plan = Arc::new(Plan {
+        let mut plan = Plan {
             config: config.clone(),
             speed_m_s,
             windows,
-        });
+            first_model: Mutex::new(None),
+            line_heads_m: Vec::new(),
+        };
+        let first = plan.window_model(0, None)?;
+        plan.line_heads_m = (0..pantographs).map(|p| first.head_z0_m(p)).collect();
+        plan.first_model = Mutex::new(Some(first));
+        let plan = Arc::new(plan);
         let shared = Arc::clone(&plan);
         let jobs = OrderedJobs::new(
             plan.windows.len(),

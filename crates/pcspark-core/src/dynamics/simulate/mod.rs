@@ -21,7 +21,7 @@ mod stability;
 mod stepping;
 
 pub use batch::{Batch, build_models, factor_groups, simulate_many};
-pub use model::Model;
+pub use model::{LinePart, Model};
 pub use output::RunOutput;
 pub use run::Run;
 pub(crate) use setup::monitor_positions_m;

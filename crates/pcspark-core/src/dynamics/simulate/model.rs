@@ -54,6 +54,16 @@ pub struct Model {
     pub monitor_nodes: Vec<usize>,
 }
 
+/// Where a model of part of a line (a travelling window) sits in the line.
+#[derive(Debug, Clone, Copy)]
+pub struct LinePart<'a> {
+    /// Its place in the line's wind field.
+    pub frame: FieldFrame,
+    /// Initial head height of each pantograph at the line's start, m (`None`: the model is
+    /// the line's start).
+    pub line_heads_m: Option<&'a [f64]>,
+}
+
 impl Model {
     /// Validate, build the catenary, shape-find it and assemble the system at `speed_m_s`.
     pub fn new(config: &Config, speed_m_s: f64) -> Result<Model> {
@@ -68,16 +78,17 @@ impl Model {
     }
 
     /// [`Self::new`] for a part of a longer line (a travelling window): its wind is the part
-    /// of the line's field that `frame` places it in.
-    pub fn in_line(config: &Config, speed_m_s: f64, frame: &FieldFrame) -> Result<Model> {
-        Model::build(config, speed_m_s, None, Some(*frame))
+    /// of the line's field that `part.frame` places it in, and with `part.line_heads_m` its
+    /// pantographs keep the roof height of the line's start ([`Pantograph::keep_roof_height`]).
+    pub fn in_line(config: &Config, speed_m_s: f64, part: &LinePart<'_>) -> Result<Model> {
+        Model::build(config, speed_m_s, None, Some(part))
     }
 
     fn build(
         config: &Config,
         speed_m_s: f64,
         base: Option<&Model>,
-        frame: Option<FieldFrame>,
+        part: Option<&LinePart<'_>>,
     ) -> Result<Model> {
         config.validate()?;
         check_speed(config, speed_m_s)?;
@@ -98,13 +109,36 @@ impl Model {
         let n_cat = catenary.structure.dofs();
         let levels = config.pantograph.masses_kg.len();
         let uplift = config.uplift_n(speed_m_s);
-        let pantographs: Vec<Pantograph> = config
+        let mut pantographs: Vec<Pantograph> = config
             .train
             .pantograph_offsets_m
             .iter()
             .enumerate()
             .map(|(i, &off)| Pantograph::new(&config.pantograph, uplift, off, n_cat + i * levels))
             .collect();
+        let newmark = Newmark {
+            beta: config.simulation.newmark_beta,
+            gamma: config.simulation.newmark_gamma,
+            dt_s: config.simulation.dt_s,
+        };
+        let aero = match &config.wind {
+            Some(w) => {
+                let frame =
+                    part.map_or_else(|| FieldFrame::of_line(config, speed_m_s), |p| p.frame);
+                let duration_s = config.run_duration_s(speed_m_s);
+                AeroLoad::for_catenary(&catenary, w, &frame, duration_s)?
+            }
+            None => None,
+        };
+        let wind_load = aero.as_ref().map(|a| a.start_load_n(n_cat));
+        let mut start = pressed_start(config, &catenary, &pantographs, wind_load.as_deref())?;
+        if let Some(line_heads_m) = part.and_then(|p| p.line_heads_m) {
+            for (p, (z0, line_z0)) in pantographs.iter_mut().zip(start.1.iter().zip(line_heads_m)) {
+                p.keep_roof_height(z0 - line_z0);
+            }
+            start = pressed_start(config, &catenary, &pantographs, wind_load.as_deref())?;
+        }
+        let (u_start, head_z0_m) = start;
         let dofs = n_cat + levels * pantographs.len();
         let s = &catenary.structure;
         let mut mass_kg = s.dof_masses_kg();
@@ -117,27 +151,6 @@ impl Model {
             mass_kg[p.first_dof..p.first_dof + levels].copy_from_slice(&p.masses_kg);
             p.add_load(&mut load_n);
         }
-        let newmark = Newmark {
-            beta: config.simulation.newmark_beta,
-            gamma: config.simulation.newmark_gamma,
-            dt_s: config.simulation.dt_s,
-        };
-        let aero = match &config.wind {
-            Some(w) => {
-                let frame = frame.unwrap_or_else(|| FieldFrame::of_line(config, speed_m_s));
-                let duration_s = config.run_duration_s(speed_m_s);
-                AeroLoad::for_catenary(&catenary, w, &frame, duration_s)?
-            }
-            None => None,
-        };
-        let wind_load = aero.as_ref().map(|a| a.start_load_n(n_cat));
-        let (u_start, head_z0_m) = pressed_start(
-            config,
-            &catenary,
-            &pantographs,
-            uplift,
-            wind_load.as_deref(),
-        )?;
         let linear_cables = config.simulation.linearised_cables || config.simulation.vertical_plane;
         let one_pass = config.simulation.stepping == Stepping::OnePass;
         // With exact cables in wind, K_eff takes the catenary's tangent at the mean-wind

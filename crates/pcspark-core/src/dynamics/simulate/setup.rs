@@ -55,7 +55,6 @@ pub(super) fn pressed_start(
     config: &Config,
     catenary: &Catenary,
     pantographs: &[Pantograph],
-    uplift: f64,
     wind_n: Option<&[f64]>,
 ) -> Result<(Vec<f64>, Vec<f64>)> {
     let s = &catenary.structure;
@@ -67,7 +66,7 @@ pub(super) fn pressed_start(
         let x = start - p.offset_m;
         let (_, nodes, w) = catenary.contact_point(running(x), &zero, x);
         for k in 0..2 {
-            extra[s.dof(nodes[k], 2)] += uplift * w[k];
+            extra[s.dof(nodes[k], 2)] += p.uplift_n * w[k];
         }
     }
     let u = statics::solve(s, &extra, 1e-4)?;
@@ -77,7 +76,7 @@ pub(super) fn pressed_start(
             let x = start - p.offset_m;
             catenary.contact_point(running(x), &u, x).0
                 + irregularity::height_m(&config.irregularity, x)
-                + uplift / config.contact.stiffness_n_m
+                + p.uplift_n / config.contact.stiffness_n_m
         })
         .collect();
     Ok((u, heads))
