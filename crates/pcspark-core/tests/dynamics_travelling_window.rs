@@ -3,6 +3,7 @@
 //! whole line within the truncation's error, on the line's time grid, with every dropper once;
 //! the windows run side by side give the same records for any number of threads.
 
+use pcspark_core::dynamics::line_config::SupportPointConfig;
 use pcspark_core::dynamics::travelling_window::TravellingWindowConfig;
 use pcspark_core::dynamics::{Config, Model, Run, RunOutput, WindowedRun, en50318};
 
@@ -115,6 +116,38 @@ fn travelling_window_follows_the_whole_line() {
     assert_eq!(x.len(), whole.dropper_force_range_n.len());
     assert!(x.windows(2).all(|p| p[0] < p[1]));
     assert!(o.dropper_force_range_n.iter().all(|r| r[0] <= r[1]));
+}
+
+/// A line whose contact wire climbs 0.3 m over six spans (a gradient of 1/1200) and stays
+/// there: the windows after the climb start with the wire, and the pantograph's head, 0.3 m
+/// higher than the line's start, but the train's roof is where it was, so each window's
+/// pantograph keeps the roof height of the line's start and the mean force follows one model's
+/// within the calm tolerance (with each window's chain at rest at its own start, k_static ·
+/// 0.3 m ≈ 15 N too high after the climb: F_m 111.5 N against 107.6 N, +3.6 %).
+#[test]
+fn windows_after_a_change_of_wire_height_keep_the_roof_height() {
+    let mut c = line_2002(30);
+    c.catenary.support = (0..=30)
+        .map(|s: usize| SupportPointConfig {
+            height_m: Some(0.05 * s.saturating_sub(8).min(6) as f64),
+            ..Default::default()
+        })
+        .collect();
+    let v = 300.0 / 3.6;
+    let whole = Run::new(&Model::new(&c, v).unwrap())
+        .unwrap()
+        .finish()
+        .unwrap();
+    let reference = en50318::statistics_of(&c, &whole, 0);
+    c.simulation.travelling_window = Some(TravellingWindowConfig::default());
+    let out = WindowedRun::new(&c, v).unwrap().finish().unwrap().output;
+    let s = en50318::statistics_of(&c, &out, 0);
+    assert!(
+        rel(s.mean_n, reference.mean_n) < 1e-3,
+        "F_m {} against {}",
+        s.mean_n,
+        reference.mean_n
+    );
 }
 
 /// In wind W3 (20 m/s, attack angle 60°) on the 30-span line in 3-D with the default window:
