@@ -150,13 +150,15 @@ fn windows_after_a_change_of_wire_height_keep_the_roof_height() {
     );
 }
 
-/// In wind W3 (20 m/s, attack angle 60°) on the 30-span line in 3-D with the default window:
-/// one turbulent field for the whole line, every window sampling its own stretch and time of
-/// it; the windowed run is on the one model's time grid and the wind raises σ over calm air by
-/// more than 20 % in both. How far the windowed statistics are from the one model's is measured, not asserted
-/// (docs/dynamics.md, "In wind": beyond the calm test's tolerances in F_m, max and min).
+/// In wind W3 (20 m/s, attack angle 60°) on the 30-span line in 3-D, windows of 8 recorded
+/// spans with 6 of run-in and 6 of run-out: one turbulent field for the whole line, every
+/// window sampling its own stretch and time of it. The windowed run is on the one model's time
+/// grid, its F_m and σ follow the one model's within the calm test's tolerances (0.1 %, 1 %;
+/// measured +0.04 %, +0.80 %), and the wind raises σ over calm air by more than 20 % in both.
+/// The extremes are measured, not asserted: max −4.7 %, min −7.8 % (docs/dynamics.md, "In
+/// wind": the truncation's error at a step grows with the wind's lift and blow-off).
 #[test]
-fn in_wind_the_windows_sample_the_line_field_and_raise_sigma() {
+fn in_wind_the_windows_follow_the_mean_and_sigma_and_raise_sigma() {
     let mut calm = line_2002(30);
     calm.simulation.vertical_plane = false;
     let mut c = calm.clone();
@@ -175,21 +177,38 @@ fn in_wind_the_windows_sample_the_line_field_and_raise_sigma() {
         .finish()
         .unwrap();
     for o in [&mut c, &mut calm] {
-        o.simulation.travelling_window = Some(TravellingWindowConfig::default());
+        o.simulation.travelling_window = window(8, 6, 6);
     }
     let windowed = WindowedRun::new(&c, v).unwrap().finish().unwrap().output;
     let calm_windowed = WindowedRun::new(&calm, v).unwrap().finish().unwrap().output;
     assert_eq!(windowed.time_s.len(), whole.time_s.len());
-    let sigma = |c: &Config, o: &RunOutput| en50318::statistics_of(c, o, 0).std_n;
-    let (one, win) = (sigma(&c, &whole), sigma(&c, &windowed));
-    let (one_calm, win_calm) = (sigma(&calm, &calm_whole), sigma(&calm, &calm_windowed));
-    assert!(
-        one > 1.2 * one_calm,
-        "one model: {one} against calm {one_calm}"
+    let (one, win) = (
+        en50318::statistics_of(&c, &whole, 0),
+        en50318::statistics_of(&c, &windowed, 0),
     );
     assert!(
-        win > 1.2 * win_calm,
-        "windowed: {win} against calm {win_calm}"
+        rel(win.mean_n, one.mean_n) < 1e-3,
+        "F_m {} against {}",
+        win.mean_n,
+        one.mean_n
+    );
+    assert!(
+        rel(win.std_n, one.std_n) < 1e-2,
+        "sigma {} against {}",
+        win.std_n,
+        one.std_n
+    );
+    let sigma = |c: &Config, o: &RunOutput| en50318::statistics_of(c, o, 0).std_n;
+    let (one_calm, win_calm) = (sigma(&calm, &calm_whole), sigma(&calm, &calm_windowed));
+    assert!(
+        one.std_n > 1.2 * one_calm,
+        "one model: {} against calm {one_calm}",
+        one.std_n
+    );
+    assert!(
+        win.std_n > 1.2 * win_calm,
+        "windowed: {} against calm {win_calm}",
+        win.std_n
     );
 }
 

@@ -175,6 +175,9 @@ mod tests {
             "{} against {contact_n}",
             kept.uplift_n
         );
-        assert!(contact_n < 120.0 - 2.0, "the roof spring pulls the head down: {contact_n}");
+        assert!(
+            contact_n < 120.0 - 2.0,
+            "the roof spring pulls the head down: {contact_n}"
+        );
     }
 }
