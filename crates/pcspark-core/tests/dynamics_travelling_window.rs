@@ -229,21 +229,8 @@ fn windows_give_the_same_records_on_any_number_of_threads() {
     let one = on(1);
     assert_eq!(one.windows, 4);
     assert!(one.output.contact_force_n[0].iter().any(|&f| f > 100.0));
-    assert!(
-        one.output
-            .monitor_lateral_m
-            .iter()
-            .flatten()
-            .any(|y| y.is_nan())
-    );
-    // Compared as printed: the same text is the same bits, and the monitored points' NaN (steps
-    // whose window does not model them) compare equal.
-    let one = format!("{one:?}");
     for threads in [2, 3] {
-        assert!(
-            format!("{:?}", on(threads)) == one,
-            "{threads} threads differ from one"
-        );
+        assert!(on(threads) == one, "{threads} threads differ from one");
     }
 }
 

@@ -38,7 +38,8 @@ pub struct RunOutput {
     /// Per pantograph: lateral position of the contact point (stagger plus blow-off), m.
     pub contact_lateral_m: Vec<Vec<f64>>,
     /// Along-track position of each monitored contact-wire node ([`super::Model::monitor_nodes`];
-    /// a windowed run: the support or mid-span the windows' nodes are nearest to), m.
+    /// a windowed run: the support or mid-span the windows' nodes are nearest to; none in calm
+    /// air), m.
     pub monitor_x_m: Vec<f64>,
     /// Per monitored node: lateral displacement from the calm static state, m (a windowed run:
     /// NaN at the steps whose recording window does not model the node).

@@ -17,7 +17,7 @@ use crate::limits;
 const STEPS_PER_CONTACT_PERIOD: f64 = 20.0;
 
 /// Nodes of the contact wire in running nearest to the supports and mid-spans of the
-/// evaluation window.
+/// evaluation window (in wind).
 pub(super) fn monitor_nodes(config: &Config, catenary: &Catenary) -> Vec<usize> {
     let s = &catenary.structure;
     monitor_positions_m(config)
@@ -35,8 +35,12 @@ pub(super) fn monitor_nodes(config: &Config, catenary: &Catenary) -> Vec<usize> 
         .collect()
 }
 
-/// The supports and mid-spans of the evaluation window, in order along the line, m.
+/// The supports and mid-spans of the evaluation window, in order along the line, m: the points
+/// whose displacements a run in wind records (none in calm air).
 pub(crate) fn monitor_positions_m(config: &Config) -> Vec<f64> {
+    if !config.wind.as_ref().is_some_and(|w| w.active()) {
+        return Vec::new();
+    }
     let (first, spans) = (
         config.simulation.evaluation_first_span,
         config.simulation.evaluation_spans,
