@@ -3,9 +3,13 @@
 //! whole line within the truncation's error, on the line's time grid, with every dropper once;
 //! the windows run side by side give the same records for any number of threads.
 
+use pcspark_core::dynamics::aero::{AeroLoad, FieldFrame};
+use pcspark_core::dynamics::catenary::Catenary;
+use pcspark_core::dynamics::en50318::Statistics;
 use pcspark_core::dynamics::line_config::SupportPointConfig;
 use pcspark_core::dynamics::travelling_window::TravellingWindowConfig;
-use pcspark_core::dynamics::{Config, Model, Run, RunOutput, WindowedRun, en50318};
+use pcspark_core::dynamics::window_cuts::LineStatics;
+use pcspark_core::dynamics::{Config, Model, Run, RunOutput, WindowedRun, en50318, statics};
 
 fn data(name: &str) -> String {
     let path = format!(
@@ -38,10 +42,7 @@ fn window(spans: usize, run_in: usize, run_out: usize) -> Option<TravellingWindo
 fn a_line_within_one_window_is_run_as_one_model() {
     let mut c = line_2002(10);
     let v = 300.0 / 3.6;
-    let single = Run::new(&Model::new(&c, v).unwrap())
-        .unwrap()
-        .finish()
-        .unwrap();
+    let single = one_model(&c, v);
     c.simulation.travelling_window = window(20, 3, 3);
     let w = WindowedRun::new(&c, v).unwrap();
     assert_eq!(w.windows(), 1);
@@ -56,9 +57,43 @@ fn a_line_within_one_window_is_run_as_one_model() {
     );
 }
 
+/// The run of `c` at `v` m/s as one model.
+fn one_model(c: &Config, v: f64) -> RunOutput {
+    Run::new(&Model::new(c, v).unwrap())
+        .unwrap()
+        .finish()
+        .unwrap()
+}
+
 /// Relative difference of a windowed statistic from the whole line's.
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
+}
+
+/// The windowed statistics `s` follow the whole line's within the calm window test's
+/// tolerances: F_m 0.1 %, σ 1 %, max and min 2 %.
+fn assert_within_calm_tolerances(s: &Statistics, reference: &Statistics) {
+    for (name, got, want, tolerance) in [
+        ("F_m", s.mean_n, reference.mean_n, 1e-3),
+        ("sigma", s.std_n, reference.std_n, 1e-2),
+        ("max", s.max_n, reference.max_n, 2e-2),
+        ("min", s.min_n, reference.min_n, 2e-2),
+    ] {
+        assert!(rel(got, want) < tolerance, "{name} {got} against {want}");
+    }
+}
+
+/// The 2002 line of `spans` spans in 3-D in wind W3 (20 m/s, attack angle 60°), `extra` the
+/// further keys of its `[wind]` table.
+fn line_2002_in_w3(spans: usize, extra: &str) -> Config {
+    let mut c = line_2002(spans);
+    c.simulation.vertical_plane = false;
+    let text = format!(
+        "{}\n[wind]\nspeed_m_s = 20.0\nattack_angle_deg = 60.0\n{extra}\n",
+        data("en50318_2002")
+    );
+    c.wind = Config::from_toml(&text).expect("valid wind").wind;
+    c
 }
 
 /// The truncation's error with the default window (8 spans recorded, 6 of run-in, 3 of
@@ -71,10 +106,7 @@ fn rel(a: f64, b: f64) -> f64 {
 fn travelling_window_follows_the_whole_line() {
     let mut c = line_2002(30);
     let v = 300.0 / 3.6;
-    let whole = Run::new(&Model::new(&c, v).unwrap())
-        .unwrap()
-        .finish()
-        .unwrap();
+    let whole = one_model(&c, v);
     let reference = en50318::statistics_of(&c, &whole, 0);
     c.simulation.travelling_window = Some(TravellingWindowConfig::default());
     let run = WindowedRun::new(&c, v).unwrap();
@@ -103,14 +135,7 @@ fn travelling_window_follows_the_whole_line() {
         s.samples,
         reference.samples
     );
-    for (name, got, want, tolerance) in [
-        ("F_m", s.mean_n, reference.mean_n, 1e-3),
-        ("sigma", s.std_n, reference.std_n, 1e-2),
-        ("max", s.max_n, reference.max_n, 2e-2),
-        ("min", s.min_n, reference.min_n, 2e-2),
-    ] {
-        assert!(rel(got, want) < tolerance, "{name} {got} against {want}");
-    }
+    assert_within_calm_tolerances(&s, &reference);
     // Every dropper once, with a force range of the window that recorded its span.
     let x: Vec<f64> = out.droppers.iter().map(|d| d.x_m).collect();
     assert_eq!(x.len(), whole.dropper_force_range_n.len());
@@ -134,10 +159,7 @@ fn windows_after_a_change_of_wire_height_keep_the_roof_height() {
         })
         .collect();
     let v = 300.0 / 3.6;
-    let whole = Run::new(&Model::new(&c, v).unwrap())
-        .unwrap()
-        .finish()
-        .unwrap();
+    let whole = one_model(&c, v);
     let reference = en50318::statistics_of(&c, &whole, 0);
     c.simulation.travelling_window = Some(TravellingWindowConfig::default());
     let out = WindowedRun::new(&c, v).unwrap().finish().unwrap().output;
@@ -152,30 +174,19 @@ fn windows_after_a_change_of_wire_height_keep_the_roof_height() {
 
 /// In wind W3 (20 m/s, attack angle 60°) on the 30-span line in 3-D, windows of 8 recorded
 /// spans with 6 of run-in and 6 of run-out: one turbulent field for the whole line, every
-/// window sampling its own stretch and time of it. The windowed run is on the one model's time
-/// grid, its F_m and σ follow the one model's within the calm test's tolerances (0.1 %, 1 %;
-/// measured +0.04 %, +0.80 %), and the wind raises σ over calm air by more than 20 % in both.
-/// The extremes are measured, not asserted: max −4.7 %, min −7.8 % (docs/dynamics.md, "In
-/// wind": the truncation's error at a step grows with the wind's lift and blow-off).
+/// window sampling its own stretch and time of it, its cut ends held where the line's
+/// mean-wind statics put them. The windowed run is on the one model's time grid, its F_m and σ
+/// follow the one model's within the calm test's tolerances (0.1 %, 1 %; measured +0.01 %,
+/// −0.26 %), and the wind raises σ over calm air by more than 20 % in both. The extremes need
+/// longer windows (measured here: max −4.9 %, min +5.1 %; the next test).
 #[test]
 fn in_wind_the_windows_follow_the_mean_and_sigma_and_raise_sigma() {
-    let mut calm = line_2002(30);
-    calm.simulation.vertical_plane = false;
-    let mut c = calm.clone();
-    let text = format!(
-        "{}\n[wind]\nspeed_m_s = 20.0\nattack_angle_deg = 60.0\nseed = 1\n",
-        data("en50318_2002")
-    );
-    c.wind = Config::from_toml(&text).expect("valid wind").wind;
+    let mut c = line_2002_in_w3(30, "seed = 1");
+    let mut calm = c.clone();
+    calm.wind = None;
     let v = 300.0 / 3.6;
-    let whole = Run::new(&Model::new(&c, v).unwrap())
-        .unwrap()
-        .finish()
-        .unwrap();
-    let calm_whole = Run::new(&Model::new(&calm, v).unwrap())
-        .unwrap()
-        .finish()
-        .unwrap();
+    let whole = one_model(&c, v);
+    let calm_whole = one_model(&calm, v);
     for o in [&mut c, &mut calm] {
         o.simulation.travelling_window = window(8, 6, 6);
     }
@@ -210,6 +221,76 @@ fn in_wind_the_windows_follow_the_mean_and_sigma_and_raise_sigma() {
         "windowed: {} against calm {win_calm}",
         win.std_n
     );
+}
+
+/// In wind W3 on a 50-span line in 3-D, windows of 8 recorded spans with 12 of run-in and 12
+/// of run-out, their cut ends held where the line's mean-wind statics put them: five windows
+/// whose F_m, σ, max and min follow one model of the line within the calm test's tolerances
+/// (measured: F_m −0.01 %, σ +0.30 %, max −0.14 %, min +0.91 %).
+#[test]
+fn in_wind_long_windows_follow_the_whole_line_within_the_calm_tolerances() {
+    let mut c = line_2002_in_w3(50, "seed = 1");
+    let v = 300.0 / 3.6;
+    let whole = one_model(&c, v);
+    let reference = en50318::statistics_of(&c, &whole, 0);
+    c.simulation.travelling_window = window(8, 12, 12);
+    let run = WindowedRun::new(&c, v).unwrap();
+    assert_eq!(run.windows(), 5);
+    let s = en50318::statistics_of(&c, &run.finish().unwrap().output, 0);
+    assert_within_calm_tolerances(&s, &reference);
+}
+
+/// In steady W3 the wires of a 30-span line slide along the track and the droppers carry
+/// tension from the messenger to the contact wire, the more the longer the section; a window
+/// (spans 8..20) cut as a section of its own lifts its contact wire differently, and with its
+/// cut ends held where the line's mean-wind solution puts them it lifts as the line does: the
+/// contact wire's static height at the window's supports, two spans and more from its cuts,
+/// within 0.05 mm of the line's (measured 0.005 mm; without the hold 2.2 mm off).
+#[test]
+fn in_steady_wind_a_window_with_held_cut_ends_lifts_as_the_line() {
+    let c = line_2002_in_w3(30, "turbulence = \"none\"");
+    let v = 300.0 / 3.6;
+    let frame = FieldFrame::of_line(&c, v);
+    let h = c.simulation.element_length_m;
+    let lift_at_supports = |cat: &Catenary| -> Vec<(f64, f64)> {
+        let s = &cat.structure;
+        let wind = c.wind.as_ref().unwrap();
+        let load = AeroLoad::for_catenary(cat, wind, &frame, 1.0)
+            .unwrap()
+            .unwrap()
+            .mean_load_n(s.dofs());
+        let u = statics::solve(s, &load, 1e-4).unwrap();
+        cat.supports
+            .iter()
+            .map(|p| (p.x_m, u[s.dof(p.node, 2)]))
+            .collect()
+    };
+    let whole = lift_at_supports(&Catenary::build_line(&c.sections(), h).unwrap());
+    let window = c.restricted(8, 20).unwrap();
+    let build = || Catenary::build_line(&window.sections(), h).unwrap();
+    let mut held = build();
+    LineStatics::solve(&c, v)
+        .unwrap()
+        .expect("wind in 3-D")
+        .hold_cut_ends(&mut held, &[0]);
+    let largest_difference_m = |w: &[(f64, f64)]| {
+        w.iter()
+            .filter(|(x, _)| (10.0 * 60.0..=18.0 * 60.0).contains(x))
+            .map(|(x, z)| {
+                let (_, z_line) = whole.iter().find(|(y, _)| (y - x).abs() < 1e-6).unwrap();
+                (z - z_line).abs()
+            })
+            .fold(0.0, f64::max)
+    };
+    let (free, kept) = (
+        largest_difference_m(&lift_at_supports(&build())),
+        largest_difference_m(&lift_at_supports(&held)),
+    );
+    assert!(
+        free > 1e-3,
+        "a cut window lifts as the line without the hold: {free} m"
+    );
+    assert!(kept < 5e-5, "held cut ends: {kept} m from the line's lift");
 }
 
 /// The windows are independent models run side by side on the rayon pool and joined in order:

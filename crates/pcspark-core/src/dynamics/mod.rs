@@ -32,6 +32,7 @@ pub mod structure;
 pub mod travelling_window;
 pub mod travelling_window_config;
 pub mod wind_config;
+pub mod window_cuts;
 
 pub use config::Config;
 pub use simulate::{

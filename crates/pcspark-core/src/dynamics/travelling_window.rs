@@ -13,7 +13,9 @@
 //!
 //! What the truncation leaves out is the catenary's motion outside the window: the waves the
 //! pantograph sent ahead beyond the run-out spans (reflected at the window's anchor instead) and
-//! the wake of the spans before the run-in (the window starts at rest). The test
+//! the wake of the spans before the run-in (the window starts at rest). In wind the cut ends
+//! are held where the whole line's mean-wind statics put them ([`LineStatics`]), so that the
+//! wires slide and carry tension in the window as in the line. The test
 //! `travelling_window_follows_the_whole_line` measures it against one model of the whole line.
 
 use super::aero::FieldFrame;
@@ -22,6 +24,7 @@ use super::config::Config;
 use super::line::{LineGeometry, SAME_SUPPORT_M};
 use super::simulate::{LinePart, Model, Run, RunOutput, monitor_positions_m};
 pub use super::travelling_window_config::TravellingWindowConfig;
+use super::window_cuts::LineStatics;
 use crate::check;
 use crate::error::{Error, Result};
 use crate::ordered::OrderedJobs;
@@ -64,6 +67,9 @@ struct Plan {
     /// Initial head height of each pantograph at the line's start (the first window's), m: every
     /// later window's pantographs keep the roof height it gives.
     line_heads_m: Vec<f64>,
+    /// The line's along-track state in the mean wind, where the windows' cut ends are held
+    /// (`None`: calm air, the vertical plane or one window).
+    line_statics: Option<LineStatics>,
 }
 
 /// Simulated time a window's run advances between two looks at the stop flag, s.
@@ -114,6 +120,7 @@ impl Plan {
         let part = LinePart {
             frame,
             line_heads_m,
+            cut_ends: self.line_statics.as_ref().map(|l| (l, &w.wires[..])),
         };
         Model::in_line(&self.window_config(w)?, self.speed_m_s, &part)
     }
@@ -214,7 +221,11 @@ impl WindowedRun {
             windows,
             first_model: Mutex::new(None),
             line_heads_m: Vec::new(),
+            line_statics: None,
         };
+        if plan.windows.len() > 1 {
+            plan.line_statics = LineStatics::solve(config, speed_m_s)?;
+        }
         let first = plan.window_model(0, None)?;
         plan.line_heads_m = (0..pantographs).map(|p| first.head_z0_m(p)).collect();
         plan.first_model = Mutex::new(Some(first));

@@ -11,6 +11,7 @@ use crate::dynamics::integrator::Newmark;
 use crate::dynamics::linear::Linearised;
 use crate::dynamics::pantograph::Pantograph;
 use crate::dynamics::sparse::SymMatrix;
+use crate::dynamics::window_cuts::LineStatics;
 use crate::error::Result;
 use std::sync::Arc;
 
@@ -62,6 +63,9 @@ pub struct LinePart<'a> {
     /// Initial head height of each pantograph at the line's start, m (`None`: the model is
     /// the line's start).
     pub line_heads_m: Option<&'a [f64]>,
+    /// The line's along-track state in the mean wind and the line's section of each of the
+    /// model's sections: its wires' cut ends are held there (`None`: calm air).
+    pub cut_ends: Option<(&'a LineStatics, &'a [usize])>,
 }
 
 impl Model {
@@ -97,8 +101,11 @@ impl Model {
         let catenary = match base {
             Some(b) => Arc::clone(&b.catenary),
             None => {
-                let c =
+                let mut c =
                     Catenary::build_line(&config.sections(), config.simulation.element_length_m)?;
+                if let Some((line, sections)) = part.and_then(|p| p.cut_ends) {
+                    line.hold_cut_ends(&mut c, sections);
+                }
                 Arc::new(if config.simulation.vertical_plane {
                     c.into_vertical_plane()
                 } else {
