@@ -384,6 +384,16 @@ def _draw_features(ax, features, *, labelled: bool) -> None:
         seen.add(kind)
 
 
+def _bin_axes(bins, *, two_panels: bool):
+    """One or two stacked axes sharing the position axis for a line map's bins, with the bins'
+    starts (m) and their width (m)."""
+    fig, axes = plt.subplots(
+        2 if two_panels else 1, 1, figsize=(9, 5.5 if two_panels else 3.5), sharex=True, squeeze=False
+    )
+    x0 = bins["x_start_m"].to_numpy()
+    return fig, axes, x0, float(bins["x_end_m"][0] - bins["x_start_m"][0])
+
+
 def line_map_figure(line_map, *, label: str = ""):
     """Sparks and arcs along the line: η per bin (and the arc energy per bin, when the map has
     arcs) against the position, the line's features marked and the bins outside the evaluation
@@ -406,8 +416,7 @@ def line_map_figure(line_map, *, label: str = ""):
     label = text("label", label)
     b = line_map.bins
     arcs = "arc_energy_j" in b.columns
-    fig, axes = plt.subplots(2 if arcs else 1, 1, figsize=(9, 5.5 if arcs else 3.5), sharex=True, squeeze=False)
-    x0, width = b["x_start_m"].to_numpy(), float(b["x_end_m"][0] - b["x_start_m"][0])
+    fig, axes, x0, width = _bin_axes(b, two_panels=arcs)
     colours = np.where(b["in_window"].to_numpy(), "tab:blue", "lightgray")
     panels = [("eta", "local η")] + ([("arc_energy_j", "arc energy per repetition (J)")] if arcs else [])
     for ax, (column, y_label) in zip(axes[:, 0], panels):
@@ -450,8 +459,7 @@ def wear_map_figure(line_map, *, label: str = ""):
     if not set(ENERGY_COLUMNS) <= set(b.columns):
         raise ParameterError("line_map has no wear energies: make it with line_map(..., wear={...})")
     worn = WEAR_COLUMNS[0] in b.columns
-    fig, axes = plt.subplots(2 if worn else 1, 1, figsize=(9, 5.5 if worn else 3.5), sharex=True, squeeze=False)
-    x0, width = b["x_start_m"].to_numpy(), float(b["x_end_m"][0] - b["x_start_m"][0])
+    fig, axes, x0, width = _bin_axes(b, two_panels=worn)
     alpha = np.where(b["in_window"].to_numpy(), 1.0, 0.3)
     bottom = np.zeros(b.height)
     for column, colour in zip(ENERGY_COLUMNS, ("tab:blue", "tab:orange", "tab:red")):
